@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.16)
+project(hilbert_explorer VERSION 0.1.0 DESCRIPTION "Real-time multi-objective exploration on Bayesian Hilbert Maps" LANGUAGES CXX)
+
+option(HE_BUILD_TESTS "Build the unit tests" ON)
+option(HE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HE_BUILD_APPS "Build the command-line programs" ON)
+option(HE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Warnings)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(HE_SANITIZE)
+  # Applied to everything this project builds (library, tests, apps) but not exported.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+include(HilbertExplorerOpenCV)
+
+# ---- the library ---------------------------------------------------------------------------------
+add_library(hilbert_explorer src/version.cpp)
+add_library(hilbert_explorer::hilbert_explorer ALIAS hilbert_explorer)
+target_compile_features(hilbert_explorer PUBLIC cxx_std_17)
+set_target_properties(hilbert_explorer PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hilbert_explorer PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# octomap's CMake config gives variables, not targets.
+target_include_directories(hilbert_explorer SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(hilbert_explorer
+  PUBLIC Eigen3::Eigen hilbert_explorer_deps::opencv
+  PRIVATE ${OCTOMAP_LIBRARIES} yaml-cpp)
+he_set_warnings(hilbert_explorer)
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS HE_VERSION_STRING="${PROJECT_VERSION}")
+# Each concern adds its compiled parts with target_sources.
+add_subdirectory(src)
+
+# ---- apps, tests, benchmarks -----------------------------------------------------------------------
+if(HE_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(HE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(test)
+endif()
+if(HE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(test/bench)
+endif()
+
+# ---- install + package config ---------------------------------------------------------------------
+install(TARGETS hilbert_explorer EXPORT hilbert_explorerTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(HE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hilbert_explorer)
+install(EXPORT hilbert_explorerTargets NAMESPACE hilbert_explorer:: DESTINATION ${HE_CMAKE_DIR})
+configure_package_config_file(cmake/hilbert_explorerConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hilbert_explorerConfig.cmake INSTALL_DESTINATION ${HE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hilbert_explorerConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hilbert_explorerConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/hilbert_explorerConfigVersion.cmake
+              cmake/HilbertExplorerOpenCV.cmake
+        DESTINATION ${HE_CMAKE_DIR})

@@ -1,0 +1,11 @@
+# he_add_app(NAME src...): a command-line program, installed.
+function(he_add_app name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hilbert_explorer::hilbert_explorer CLI11::CLI11 nlohmann_json::nlohmann_json)
+  he_set_warnings(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+file(GLOB HE_APP_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${HE_APP_LISTS})
+  include(${f})
+endforeach()

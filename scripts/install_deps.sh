@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages hilbert_explorer needs, skipping those already present.
+# Idempotent: a second run installs nothing and does not touch the network.
+#   scripts/install_deps.sh          core library, apps, tests, benchmarks
+#   scripts/install_deps.sh --ros    also the ROS 1 packages for ros/ (hilbert_explorer_ros)
+set -euo pipefail
+core=(build-essential cmake ninja-build ccache pkg-config
+      libeigen3-dev liboctomap-dev libfcl-dev libyaml-cpp-dev
+      libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+ros=(catkin libroscpp-dev libtf2-ros-dev libvisualization-msgs-dev libnav-msgs-dev
+     libsensor-msgs-dev libgeometry-msgs-dev librostest-dev python3-roslaunch python3-rostest
+     python3-rostopic rosout)
+want=("${core[@]}")
+for arg in "$@"; do
+  case "$arg" in
+    --ros) want+=("${ros[@]}") ;;
+    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    *) echo "install_deps.sh: unknown option '$arg' (use --ros or --help)" >&2; exit 2 ;;
+  esac
+done
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install_deps: all ${#want[@]} packages present"
+  exit 0
+fi
+echo "install_deps: installing ${#missing[@]} package(s): ${missing[*]}"
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

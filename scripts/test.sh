@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what is missing, then builds and runs every test:
+#   1. Release build (build/), warnings as errors, all unit tests via ctest;
+#   2. the same unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/);
+#   3. install to a prefix and build test/consumer against it with find_package(hilbert_explorer).
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+"$HE_ROOT/scripts/install_deps.sh"
+jobs=$(nproc)
+
+echo "== [1/3] Release build + tests"
+he_build "$HE_ROOT/build" -DCMAKE_BUILD_TYPE=Release -DHE_WERROR=ON
+ctest --test-dir "$HE_ROOT/build" --output-on-failure -j "$jobs"
+
+echo "== [2/3] ASan + UBSan build + tests"
+he_build "$HE_ROOT/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHE_SANITIZE=ON -DHE_WERROR=ON \
+  -DHE_BUILD_BENCHMARKS=OFF -DHE_BUILD_APPS=OFF
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$HE_ROOT/build-asan" --output-on-failure -j "$jobs"
+
+echo "== [3/3] install + find_package consumer"
+prefix="$HE_ROOT/build/install-prefix"
+rm -rf "$prefix" "$HE_ROOT/build/consumer"
+cmake --install "$HE_ROOT/build" --prefix "$prefix" >/dev/null
+cmake -S "$HE_ROOT/test/consumer" -B "$HE_ROOT/build/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$HE_ROOT/build/consumer"
+"$HE_ROOT/build/consumer/consumer"
+echo "test.sh: all stages passed"
