@@ -44,7 +44,6 @@ target_link_libraries(hilbert_explorer
   PRIVATE ${OCTOMAP_LIBRARIES} yaml-cpp)
 he_set_warnings(hilbert_explorer)
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS HE_VERSION_STRING="${PROJECT_VERSION}")
-# Each concern adds its compiled parts with target_sources.
 add_subdirectory(src)
 
 # ---- apps, tests, benchmarks -----------------------------------------------------------------------

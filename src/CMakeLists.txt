@@ -1,6 +1,4 @@
-# One file per concern lists its compiled parts; keeps concurrent work on different concerns apart.
-include(${CMAKE_CURRENT_SOURCE_DIR}/mapping/sources.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sources.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/planning/sources.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/explore/sources.cmake OPTIONAL)
+# Every .cpp under src/<concern>/ is a compiled part of the library (CONFIGURE_DEPENDS re-globs on
+# build, so adding a file needs no edit here).
+file(GLOB HE_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+target_sources(hilbert_explorer PRIVATE ${HE_LIB_SOURCES})
