@@ -1,0 +1,312 @@
+// hilbert-map: map a CARMEN laser log with the sparse Bayesian Hilbert Map, measure held-out
+// accuracy (and, with --baselines, that of a log-odds grid and OctoMap on the same split), write
+// pictures, a summary and optionally the saved map and point queries.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hilbert_explorer/io/carmen_log.h"
+#include "hilbert_explorer/io/console.h"
+#include "hilbert_explorer/io/map_image.h"
+#include "hilbert_explorer/mapping/baselines.h"
+#include "hilbert_explorer/mapping/evaluation.h"
+#include "hilbert_explorer/mapping/sparse_bhm.h"
+#include "hilbert_explorer/version.h"
+
+namespace he = hilbert_explorer;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json timingJson(const std::vector<double>& ms) {
+  return {{"median_ms", quantile(ms, 0.5)}, {"p90_ms", quantile(ms, 0.9)}, {"count", ms.size()}};
+}
+
+// Rows "x,y" (a header line and blank lines allowed) -> points. Throws naming the line.
+std::vector<he::Point2> readQueryCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open query file '" + path + "'");
+  std::vector<he::Point2> pts;
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    he::Point2 p;
+    std::string rest;
+    if (!(ss >> p.x_m >> p.y_m) || (ss >> rest) || !std::isfinite(p.x_m) || !std::isfinite(p.y_m)) {
+      if (n == 1 && pts.empty()) continue;  // header
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'x,y' with two finite numbers");
+    }
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+struct Bounds {
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  void add(double x, double y) {
+    min_x = std::min(min_x, x);
+    min_y = std::min(min_y, y);
+    max_x = std::max(max_x, x);
+    max_y = std::max(max_y, y);
+  }
+  bool valid() const { return max_x >= min_x; }
+};
+
+he::GridSpec gridFor(const Bounds& b, double resolution_m, double margin_m) {
+  he::GridSpec g;
+  g.resolution_m = resolution_m;
+  g.origin_x_m = std::floor((b.min_x - margin_m) / resolution_m) * resolution_m;
+  g.origin_y_m = std::floor((b.min_y - margin_m) / resolution_m) * resolution_m;
+  g.width = static_cast<int>(std::ceil((b.max_x + margin_m - g.origin_x_m) / resolution_m));
+  g.height = static_cast<int>(std::ceil((b.max_y + margin_m - g.origin_y_m) / resolution_m));
+  return g;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"hilbert-map: map a CARMEN laser log with a sparse Bayesian Hilbert Map"};
+  app.set_version_flag("--version", std::string("hilbert-map ") + he::versionString());
+  std::string carmen, out_dir, save_path, load_path, query_path, query_out;
+  std::size_t holdout_every = 0, holdout_block_len = 40;
+  double holdout_fraction = 0.0, image_res = 0.05, baseline_res = 0.05;
+  bool baselines = false, skip_malformed = false;
+  std::string no_return = "free";
+  he::SparseBhm::Config bhm;
+  he::ScanToTrainingData::Config tdc;
+  app.add_option("--carmen", carmen, "CARMEN log to map (FLASER lines)")->check(CLI::ExistingFile);
+  app.add_option("--load", load_path, "load a saved map instead of mapping a log")->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output folder for PNGs and summary.json")->required();
+  app.add_option("--save", save_path, "save the map to this file (binary, versioned)");
+  app.add_option("--query", query_path, "CSV of x,y points to predict at (header allowed)")->check(CLI::ExistingFile);
+  app.add_option("--query-out", query_out, "where to write x,y,p_occupied,variance (default OUT/query.csv)");
+  app.add_option("--holdout-every", holdout_every, "hold out every K-th scan (K >= 2) and report held-out AUC");
+  app.add_option("--holdout-blocks", holdout_fraction, "hold out this fraction of scans in blocks (Ott: 0.1)");
+  app.add_option("--holdout-block-length", holdout_block_len, "block length for --holdout-blocks")->capture_default_str();
+  app.add_flag("--baselines", baselines, "also map with a log-odds grid and OctoMap and report their AUC/time");
+  app.add_option("--baseline-resolution", baseline_res, "cell size of the baselines, m")->capture_default_str();
+  app.add_option("--image-resolution", image_res, "cell size of the PNGs, m")->capture_default_str();
+  app.add_flag("--skip-malformed", skip_malformed, "skip and count malformed log lines instead of failing");
+  app.add_option("--hinge-spacing", bhm.hinge_spacing_m, "hinge lattice spacing, m")->capture_default_str();
+  app.add_option("--gamma", bhm.gamma, "RBF precision, 1/m^2")->capture_default_str();
+  app.add_option("--kernel-cutoff", bhm.kernel_cutoff, "kernel truncation threshold")->capture_default_str();
+  app.add_option("--prior-variance", bhm.prior_variance, "initial weight variance")->capture_default_str();
+  app.add_option("--em-iterations", bhm.em_iterations, "EM iterations per scan")->capture_default_str();
+  app.add_option("--max-range", tdc.max_range_m, "usable beam range, m")->capture_default_str();
+  app.add_option("--min-range", tdc.min_range_m, "minimum beam range, m")->capture_default_str();
+  app.add_option("--free-spacing", tdc.free_sample_spacing_m, "one free training point per this much beam, m")
+      ->capture_default_str();
+  app.add_option("--no-return", no_return, "beams beyond --max-range: 'free' (free space up to it) or 'drop'")
+      ->check(CLI::IsMember({"free", "drop"}))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (carmen.empty() == load_path.empty()) throw std::invalid_argument("give exactly one of --carmen FILE or --load FILE");
+  if (holdout_every > 0 && holdout_fraction > 0.0) throw std::invalid_argument("give at most one of --holdout-every and --holdout-blocks");
+  if (holdout_every == 1) throw std::invalid_argument("--holdout-every must be >= 2");
+  if (!(image_res > 0.0)) throw std::invalid_argument("--image-resolution must be > 0");
+  tdc.free_space_from_no_return = no_return == "free";
+  tdc.validate();
+  bhm.validate();
+  fs::create_directories(out_dir);
+
+  nlohmann::json summary;
+  summary["version"] = he::versionString();
+  std::optional<he::SparseBhm> map;
+  Bounds bounds;
+  if (!load_path.empty()) {
+    map.emplace(he::SparseBhm::load(load_path));
+    map->forEachHinge([&](const he::HingeIndex& h, double, double v) {
+      if (v < map->config().prior_variance) bounds.add(map->hingePosition(h).x_m, map->hingePosition(h).y_m);
+    });
+    summary["loaded"] = load_path;
+  } else {
+    he::CarmenReadOptions ro;
+    ro.skip_malformed = skip_malformed;
+    const he::CarmenLog log = he::readCarmenLog(carmen, ro);
+    if (log.scans.empty()) throw std::runtime_error("'" + carmen + "' holds no FLASER scans");
+    const std::size_t n = log.scans.size();
+    std::vector<bool> held(n, false);
+    if (holdout_every > 0) held = he::holdoutEveryK(n, holdout_every);
+    if (holdout_fraction > 0.0) held = he::holdoutBlocks(n, holdout_fraction, holdout_block_len);
+
+    const he::ScanToTrainingData to_points(tdc);
+    he::ScanToTrainingData::Config test_cfg = tdc;  // Hilbert-map protocol: max(1, floor(d/2)) free points
+    test_cfg.free_sample_spacing_m = 2.0;
+    const he::ScanToTrainingData to_test_points(test_cfg);
+    map.emplace(bhm);
+    std::optional<he::LogOddsGrid> grid;
+    std::optional<he::OctoMapBaseline> octo;
+    if (baselines) {
+      Bounds all;
+      for (const auto& s : log.scans) {
+        for (const auto& b : to_points.usableBeams(s)) {
+          all.add(b.origin.x_m, b.origin.y_m);
+          all.add(b.end.x_m, b.end.y_m);
+        }
+      }
+      he::LogOddsGrid::Config gc;
+      const he::GridSpec gs = gridFor(all, baseline_res, 1.0);
+      gc.geometry = {gs.origin_x_m, gs.origin_y_m, baseline_res, gs.width, gs.height};
+      grid.emplace(gc);
+      octo.emplace(baseline_res);
+    }
+
+    std::vector<double> t_points_ms, t_update_ms, t_grid_ms, t_octo_ms;
+    std::vector<he::LabelledPoint> test_points;
+    std::size_t train_points = 0, dropped = 0, cg_iters = 0, mapped = 0;
+    he::ProgressBar bar("mapping", n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const he::LaserScan& scan = log.scans[k];
+      if (held[k]) {
+        const he::TrainingData td = to_test_points(scan);
+        test_points.insert(test_points.end(), td.points.begin(), td.points.end());
+        continue;
+      }
+      auto t0 = Clock::now();
+      const he::TrainingData td = to_points(scan);
+      t_points_ms.push_back(msSince(t0));
+      t0 = Clock::now();
+      const auto st = map->update(td.points);
+      t_update_ms.push_back(msSince(t0));
+      cg_iters += static_cast<std::size_t>(st.cg_iterations);
+      train_points += td.points.size();
+      dropped += td.dropped();
+      ++mapped;
+      for (const auto& p : td.points) {
+        if (p.occupied) bounds.add(p.x_m, p.y_m);
+      }
+      bounds.add(scan.T_map_sensor.x_m, scan.T_map_sensor.y_m);
+      if (baselines) {
+        const auto beams = to_points.usableBeams(scan);
+        t0 = Clock::now();
+        grid->insert(beams);
+        t_grid_ms.push_back(msSince(t0));
+        t0 = Clock::now();
+        octo->insert(beams);
+        t_octo_ms.push_back(msSince(t0));
+      }
+      char extra[64];
+      std::snprintf(extra, sizeof(extra), "%.2f ms/scan", t_update_ms.back());
+      bar.update(k + 1, extra);
+    }
+    bar.finish();
+    summary["log"] = carmen;
+    summary["scans"] = n;
+    summary["scans_mapped"] = mapped;
+    summary["scans_held_out"] = n - mapped;
+    summary["training_points"] = train_points;
+    summary["beams_dropped"] = dropped;
+    summary["log_lines_skipped_malformed"] = log.skipped_malformed;
+    summary["cg_iterations_per_scan"] = mapped ? static_cast<double>(cg_iters) / mapped : 0.0;
+    summary["time_per_scan"] = {{"bhm_update", timingJson(t_update_ms)}, {"scan_to_points", timingJson(t_points_ms)}};
+    if (baselines) {
+      summary["time_per_scan"]["log_odds_grid"] = timingJson(t_grid_ms);
+      summary["time_per_scan"]["octomap_insert"] = timingJson(t_octo_ms);
+    }
+    if (!test_points.empty()) {
+      std::vector<double> s_bhm, s_grid, s_octo;
+      std::vector<std::uint8_t> labels;
+      for (const auto& p : test_points) {
+        labels.push_back(p.occupied ? 1 : 0);
+        s_bhm.push_back(map->predict(p.x_m, p.y_m).p_occupied);
+        if (baselines) {
+          s_grid.push_back(grid->probability(p.x_m, p.y_m));
+          s_octo.push_back(octo->probability(p.x_m, p.y_m));
+        }
+      }
+      nlohmann::json acc = {{"test_points", test_points.size()},
+                            {"split", holdout_every ? "every " + std::to_string(holdout_every) + "th scan"
+                                                    : std::to_string(holdout_fraction) + " in blocks of " +
+                                                          std::to_string(holdout_block_len)},
+                            {"auc_bhm", he::rocAuc(s_bhm, labels)}};
+      if (baselines) {
+        acc["auc_log_odds_grid"] = he::rocAuc(s_grid, labels);
+        acc["auc_octomap"] = he::rocAuc(s_octo, labels);
+      }
+      summary["held_out"] = acc;
+    }
+  }
+  summary["hinges"] = {{"allocated", map->numHinges()}, {"updated", map->numUpdatedHinges()},
+                       {"blocks", map->numBlocks()}, {"memory_bytes", map->memoryBytes()}};
+  summary["config"] = {{"hinge_spacing_m", map->config().hinge_spacing_m}, {"gamma", map->config().gamma},
+                       {"kernel_cutoff", map->config().kernel_cutoff},
+                       {"prior_variance", map->config().prior_variance},
+                       {"em_iterations", map->config().em_iterations}, {"max_range_m", tdc.max_range_m},
+                       {"free_sample_spacing_m", tdc.free_sample_spacing_m}, {"no_return", no_return}};
+
+  if (!bounds.valid()) throw std::runtime_error("the map holds no data to draw");
+  const he::GridSpec gs = gridFor(bounds, image_res, 1.0);
+  auto t0 = Clock::now();
+  const he::GridPrediction pred = map->predictGrid(gs);
+  const double predict_ms = msSince(t0);
+  summary["prediction"] = {{"cells", static_cast<long long>(gs.width) * gs.height}, {"ms", predict_ms},
+                           {"points_per_second", 1e3 * gs.width * gs.height / std::max(predict_ms, 1e-9)}};
+  double vmax = 0.0;
+  cv::minMaxLoc(pred.variance, nullptr, &vmax);
+  he::writeImage((fs::path(out_dir) / "occupancy.png").string(), he::renderOccupancy(pred.p_occupied));
+  he::writeImage((fs::path(out_dir) / "variance.png").string(),
+                 he::renderScalar(pred.variance, 0.0, std::max(vmax, 1e-6), "variance"));
+
+  if (!query_path.empty()) {
+    const auto pts = readQueryCsv(query_path);
+    std::ostringstream os;
+    os.precision(17);
+    os << "x,y,p_occupied,variance\n";
+    for (const auto& p : pts) {
+      const auto r = map->predict(p.x_m, p.y_m);
+      os << p.x_m << ',' << p.y_m << ',' << r.p_occupied << ',' << r.variance << '\n';
+    }
+    if (query_out.empty()) query_out = (fs::path(out_dir) / "query.csv").string();
+    he::writeFileAtomic(query_out, os.str());
+    summary["query"] = {{"points", pts.size()}, {"file", query_out}};
+  }
+  if (!save_path.empty()) {
+    map->save(save_path);
+    summary["saved"] = save_path;
+  }
+  he::writeFileAtomic((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  std::cout << summary.dump(2) << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "hilbert-map: error: " << e.what() << std::endl;
+    return 1;
+  }
+}

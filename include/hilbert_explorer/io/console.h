@@ -1,0 +1,37 @@
+#pragma once
+/// \file console.h
+/// Small helpers for command-line programs: a progress bar that draws only on a terminal, and
+/// atomic file writes (no half-written outputs).
+
+#include <cstddef>
+#include <cstdio>
+#include <string>
+
+namespace hilbert_explorer {
+
+/// A one-line progress bar on stderr, redrawn at most every 1% and only when stderr is a terminal
+/// (logs and CI output stay clean).
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, std::size_t total);
+  ~ProgressBar();
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+  /// Sets progress to `done` of `total` (extra text such as "12.3 ms/scan" is shown after it).
+  void update(std::size_t done, const std::string& extra = "");
+  /// Draws 100% and ends the line (idempotent; also done by the destructor).
+  void finish();
+
+ private:
+  std::string label_;
+  std::size_t total_;
+  int last_percent_ = -1;
+  bool enabled_;
+  bool finished_ = false;
+};
+
+/// Writes `contents` to `path` atomically: to `path.tmp`, then renamed over `path`. Throws
+/// std::runtime_error naming the file on failure (and leaves no temporary behind).
+void writeFileAtomic(const std::string& path, const std::string& contents);
+
+}  // namespace hilbert_explorer

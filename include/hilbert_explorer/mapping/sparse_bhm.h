@@ -1,0 +1,199 @@
+#pragma once
+/// \file sparse_bhm.h
+/// Sparse, sequential, variational Bayesian Hilbert Map (Senanayake & Ramos, CoRL 2017) on an
+/// unbounded hinge lattice.
+///
+/// ## Model
+/// Features phi(x) = [1, k(x, h_1), ..., k(x, h_M)] with k(x, h) = exp(-gamma |x - h|^2) set to 0
+/// below `kernel_cutoff`, so a point touches only the hinges within
+/// r_c = sqrt(-ln(kernel_cutoff) / gamma) of it. p(occupied | x, w) = sigmoid(w^T phi(x)).
+/// Hinges h_ij = (i, j) * hinge_spacing_m for all integers i, j: the lattice has no bounds; hinges are
+/// stored in square blocks of `block_size_hinges`^2 that are allocated when a training point's kernel
+/// first reaches them, so memory grows with the explored area, not with a bounding box.
+///
+/// ## Posterior and update (one scan)
+/// A factorised Gaussian q(w) = prod_m N(mu_m, s_m) is kept per hinge (plus the bias). It is
+/// sequential: the posterior after a scan is the prior of the next. For one scan with points
+/// (x_n, y_n) and the Jaakkola-Jordan bound lambda(xi) = (sigmoid(xi) - 1/2) / (2 xi):
+///   - the prior (mu0, s0) is the posterior before the scan and is held FIXED during the scan's EM
+///     iterations (public BHM codes feed each iterate back as the prior, counting the scan's data
+///     once per iteration; we do not);
+///   - xi starts from the current posterior: xi_n^2 = phi_n^T (S + mu mu^T) phi_n (not reset to 1);
+///   - the precision is P = S0^-1 + 2 Phi^T Lambda Phi. The optimal factorised q has the exact mean
+///     of the coupled system  P mu = S0^-1 mu0 + Phi^T (y - 1/2)  and variances s_m = 1 / P_mm.
+///     We solve the coupled sparse system by Jacobi-preconditioned conjugate gradients over the
+///     hinges the scan touches, warm-started at the prior mean. The per-hinge shortcut
+///     mu_m = s_m (mu0_m / s0_m + sum_n phi_nm (y_n - 1/2)) used by public diagonal codes ignores
+///     the coupling of overlapping kernels, double-counts evidence and is measurably worse (see
+///     ../shared/notes/algorithms.md); it is not offered.
+///   - then xi is re-estimated from the new posterior; `em_iterations` repeats (1 is enough in
+///     practice because xi starts from the posterior).
+/// Hinges the scan's kernels do not reach keep their posterior exactly (their rows of P are the
+/// prior's), so the cost of an update is O(nnz(Phi) * cg_iterations), independent of the map size.
+///
+/// ## Prediction
+/// mu_a = phi^T mu, s_a^2 = phi^T S phi (the latent predictive variance, reported as `variance`),
+/// p(occupied) = sigmoid(mu_a / sqrt(1 + pi s_a^2 / 8)) (probit approximation). A point whose
+/// kernel neighbourhood holds no hinge any data has reached returns the prior predictive exactly:
+/// p = 0.5 and s_a^2 = prior_variance * (1 + sum phi^2), whatever the learnt bias.
+/// Cost per point: O((2 r_c / hinge_spacing_m + 1)^2).
+///
+/// Frames and units: the map frame, metres; gamma in 1/m^2.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "hilbert_explorer/mapping/training_data.h"
+#include "hilbert_explorer/types.h"
+
+namespace hilbert_explorer {
+
+/// Integer lattice coordinates of a hinge: its position is (i, j) * hinge_spacing_m.
+struct HingeIndex {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+  friend bool operator==(const HingeIndex& a, const HingeIndex& b) { return a.i == b.i && a.j == b.j; }
+};
+
+/// Occupancy prediction at one point.
+struct BhmPrediction {
+  double p_occupied = 0.5;  ///< probit-approximated occupancy probability in [0, 1]
+  double variance = 0.0;    ///< latent predictive variance s_a^2 = phi^T S phi (> 0)
+};
+
+/// Geometry of a regular grid of prediction cells in the map frame. Cell (row r, col c) has its
+/// centre at (origin_x_m + (c + 0.5) * resolution_m, origin_y_m + (r + 0.5) * resolution_m): row 0
+/// is the lowest y, as in a ROS OccupancyGrid (flip vertically for an image).
+struct GridSpec {
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  double resolution_m = 0.05;
+  int width = 0;   ///< columns (x)
+  int height = 0;  ///< rows (y)
+  double cellCentreX(int col) const { return origin_x_m + (col + 0.5) * resolution_m; }
+  double cellCentreY(int row) const { return origin_y_m + (row + 0.5) * resolution_m; }
+};
+
+/// Predictions on a GridSpec: CV_32F matrices of height x width.
+struct GridPrediction {
+  cv::Mat p_occupied;
+  cv::Mat variance;
+};
+
+/// Binary entropy in nats, H(p) = -p ln p - (1-p) ln(1-p); 0 at p in {0, 1}, ln 2 at p = 0.5.
+double binaryEntropy(double p);
+
+class SparseBhm {
+ public:
+  struct Config {
+    double hinge_spacing_m = 0.25;    ///< lattice spacing of the hinge points
+    double gamma = 27.0;              ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma) = 0.136 m)
+    double kernel_cutoff = 1e-3;      ///< kernel values below this are 0 (sparsity); in (0, 1)
+    double prior_variance = 10.0;     ///< initial variance of every weight (1e4 overfits, see notes)
+    bool use_bias = true;             ///< add the constant feature 1 (its own weight)
+    int em_iterations = 1;            ///< variational EM iterations per scan (>= 1)
+    int cg_max_iterations = 50;       ///< cap on conjugate-gradient iterations per EM iteration
+    double cg_relative_tolerance = 1e-6;  ///< stop CG when |r| <= tol * |b|
+    int block_size_hinges = 16;       ///< hinges per block side (memory granularity)
+    /// Throws std::invalid_argument naming the bad field.
+    void validate() const;
+    /// Radius beyond which a kernel is truncated, sqrt(-ln(kernel_cutoff) / gamma), metres.
+    double cutoffRadius() const;
+  };
+
+  /// What one update did.
+  struct UpdateStats {
+    std::size_t points = 0;         ///< training points used
+    std::size_t active_hinges = 0;  ///< weights solved for (selected hinges the points reach, + bias)
+    std::size_t feature_nnz = 0;    ///< non-zeros of Phi over the active hinges
+    int cg_iterations = 0;          ///< summed over EM iterations
+    double cg_relative_residual = 0.0;  ///< at the end of the last solve
+  };
+
+  SparseBhm();  ///< default Config
+  explicit SparseBhm(const Config& config);
+
+  /// Integrates one scan's labelled points (sequential Bayesian update, see the file comment).
+  /// Throws std::invalid_argument on a non-finite coordinate (nothing is changed then).
+  UpdateStats update(const std::vector<LabelledPoint>& points);
+
+  /// As update(points), but only the hinges for which `is_selected(index)` holds are solved for;
+  /// the kernels of the others still contribute to the points' logits with their current posterior
+  /// as a fixed offset, and their posterior is left bit-identical. Used by the hinge selectors.
+  UpdateStats update(const std::vector<LabelledPoint>& points,
+                     const std::function<bool(const HingeIndex&)>& is_selected);
+
+  /// Prediction at one point. O((2 r_c / spacing + 1)^2).
+  BhmPrediction predict(double x_m, double y_m) const;
+  /// Predictions at many points (same order).
+  std::vector<BhmPrediction> predict(const std::vector<Point2>& points) const;
+  /// Predictions at the centres of a grid's cells.
+  GridPrediction predictGrid(const GridSpec& grid) const;
+
+  /// Posterior of one hinge (the prior for a hinge no data reached). Returns false and leaves the
+  /// outputs alone if its block is not allocated.
+  bool hingePosterior(const HingeIndex& h, double* mean, double* variance) const;
+  /// Calls f(index, mean, variance) for every hinge in an allocated block.
+  void forEachHinge(const std::function<void(const HingeIndex&, double, double)>& f) const;
+  /// Lattice index of the hinge nearest to a point.
+  HingeIndex nearestHinge(double x_m, double y_m) const;
+  /// Position of a hinge in metres.
+  Point2 hingePosition(const HingeIndex& h) const;
+
+  double biasMean() const { return bias_mean_; }
+  double biasVariance() const { return bias_var_; }
+  std::size_t numBlocks() const { return block_keys_.size(); }
+  /// Hinges in allocated blocks (numBlocks() * block_size_hinges^2).
+  std::size_t numHinges() const { return means_.size(); }
+  /// Hinges whose posterior differs from the prior (some data reached them).
+  std::size_t numUpdatedHinges() const;
+  std::size_t scansIntegrated() const { return scans_; }
+  /// Bytes held by the posterior, the block index and scratch space.
+  std::size_t memoryBytes() const;
+  const Config& config() const { return config_; }
+
+  /// Writes the map (config, hinge lattice, posterior) to a versioned binary file, atomically
+  /// (a temporary file renamed into place). Throws std::runtime_error on I/O failure.
+  void save(const std::string& path) const;
+  /// Reads a file written by save(). A missing, corrupt (checksum), truncated, foreign or
+  /// newer-version file throws std::runtime_error saying which. Predictions after load are
+  /// bit-identical to those of the saved map.
+  static SparseBhm load(const std::string& path);
+  /// Version written by save(); load() refuses anything newer.
+  static constexpr std::uint32_t kFileVersion = 1;
+
+ private:
+  struct PointFeatures;
+  static std::uint64_t blockKey(std::int32_t bi, std::int32_t bj);
+  /// Slot of a hinge in means_/vars_, allocating its block if `allocate`; -1 if absent.
+  std::int64_t slotOf(const HingeIndex& h, bool allocate);
+  std::int64_t findSlot(const HingeIndex& h) const;
+  UpdateStats updateImpl(const std::vector<LabelledPoint>& points,
+                         const std::function<bool(const HingeIndex&)>* is_selected);
+
+  Config config_;
+  double cutoff_radius_m_ = 0.0;
+  int block_area_ = 0;
+  std::unordered_map<std::uint64_t, std::int32_t> block_of_key_;
+  std::vector<std::uint64_t> block_keys_;  ///< per block: its key (block coordinates)
+  std::vector<double> means_;              ///< per hinge slot (block * block_area_ + local)
+  std::vector<double> vars_;
+  double bias_mean_ = 0.0;
+  double bias_var_ = 0.0;
+  std::size_t scans_ = 0;
+
+  // Scratch reused across updates (no allocation per scan once warm).
+  std::vector<std::int32_t> local_of_slot_;  ///< -1, or the active index of a slot in this update
+  std::vector<std::int64_t> active_slots_;
+  std::vector<std::int32_t> row_ptr_, col_;
+  std::vector<double> val_, offset_mean_, offset_var_, labels_;
+  std::vector<double> m0_, s0_, s_post_, s_new_, prec_, rhs_, mu_, r_, z_, p_, ap_, phi_p_, xi_lambda_;
+};
+
+}  // namespace hilbert_explorer

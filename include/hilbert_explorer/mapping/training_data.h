@@ -1,0 +1,79 @@
+#pragma once
+/// \file training_data.h
+/// Turning a 2D laser scan into labelled points for a Hilbert map.
+///
+/// Convention (Ott & Ramos): the end point of a beam that returned is occupied (label 1); free
+/// points (label 0) are placed along the beam, `max(1, floor(d / free_sample_spacing_m))` of them
+/// for a beam of usable length d, at the centres of d/n strata (deterministic: no RNG, so a scan
+/// always gives the same points). With `free_sample_spacing_m = 2` this is exactly the free-point
+/// sampling of the Hilbert-map accuracy protocol.
+
+#include <cstddef>
+#include <vector>
+
+#include "hilbert_explorer/types.h"
+
+namespace hilbert_explorer {
+
+/// One labelled point in the map frame.
+struct LabelledPoint {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  bool occupied = false;
+};
+
+/// One usable beam of a scan: from the sensor to its end point (the hit, or the point at max range
+/// for a no-return beam used as free space).
+struct UsableBeam {
+  Point2 origin;
+  Point2 end;
+  double length_m = 0.0;
+  bool hit = false;  ///< true: `end` is an obstacle; false: free all the way, nothing seen
+};
+
+/// What ScanToTrainingData made of one scan, with counts of what it refused and why.
+struct TrainingData {
+  std::vector<LabelledPoint> points;
+  std::size_t beams_used = 0;          ///< beams that gave at least one point
+  std::size_t dropped_invalid = 0;     ///< NaN, inf or negative ranges
+  std::size_t dropped_below_min = 0;   ///< ranges below the sensor's / config's minimum
+  std::size_t dropped_no_return = 0;   ///< no-return / beyond-max beams when they are not used
+  std::size_t dropped() const { return dropped_invalid + dropped_below_min + dropped_no_return; }
+};
+
+/// Scan -> labelled points. Beams with NaN, inf, negative or below-minimum ranges are dropped and
+/// counted, never trained on. A beam that returned nothing (flagged, or range >= max_range_m) gives
+/// free points up to `max_range_m` when `free_space_from_no_return`, else it is dropped (the Intel
+/// benchmark protocol drops beams beyond 40 m).
+///
+/// Cost: O(beams + points).
+class ScanToTrainingData {
+ public:
+  struct Config {
+    double min_range_m = 0.0;              ///< ranges below max(this, scan.range_min_m) are dropped
+    double max_range_m = 30.0;             ///< usable range; longer beams count as no-return
+    double free_sample_spacing_m = 2.0;    ///< one free point per this much beam length (>= 1 per beam)
+    bool free_space_from_no_return = true; ///< use no-return beams as free space up to max_range_m
+    /// Throws std::invalid_argument naming the bad field.
+    void validate() const;
+  };
+
+  ScanToTrainingData() = default;
+  explicit ScanToTrainingData(const Config& config);
+
+  /// Labelled points of one scan. Throws std::invalid_argument if `scan.no_return` is non-empty
+  /// with a length different from `scan.ranges_m`.
+  TrainingData operator()(const LaserScan& scan) const;
+
+  /// The beams that operator() uses, with the same rules; `counts` (optional) receives the
+  /// dropped counts. Shared with the occupancy-grid and OctoMap baselines so every mapper sees the
+  /// same data.
+  std::vector<UsableBeam> usableBeams(const LaserScan& scan, TrainingData* counts = nullptr) const;
+
+  const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+};
+
+}  // namespace hilbert_explorer

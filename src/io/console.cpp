@@ -1,0 +1,54 @@
+#include "hilbert_explorer/io/console.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace hilbert_explorer {
+
+ProgressBar::ProgressBar(std::string label, std::size_t total)
+    : label_(std::move(label)), total_(total), enabled_(isatty(fileno(stderr)) != 0) {}
+
+ProgressBar::~ProgressBar() { finish(); }
+
+void ProgressBar::update(std::size_t done, const std::string& extra) {
+  if (!enabled_ || finished_ || total_ == 0) return;
+  const int percent = static_cast<int>(100 * std::min(done, total_) / total_);
+  if (percent == last_percent_) return;
+  last_percent_ = percent;
+  constexpr int kWidth = 30;
+  const int filled = percent * kWidth / 100;
+  std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu %s   ", label_.c_str(), filled,
+               "##############################", kWidth - filled, "", percent, std::min(done, total_), total_,
+               extra.c_str());
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (!enabled_ || finished_) return;
+  last_percent_ = -1;
+  update(total_);
+  std::fprintf(stderr, "\n");
+  finished_ = true;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << contents;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "' (rename failed)");
+  }
+}
+
+}  // namespace hilbert_explorer

@@ -1,0 +1,87 @@
+#include "hilbert_explorer/io/map_image.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace hilbert_explorer {
+namespace {
+
+constexpr int kLegendWidth = 90;
+
+std::string formatValue(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+// Puts a legend bar (colour scale from `lut` rows, 0 = bottom) with labels to the right of `map`.
+cv::Mat withLegend(const cv::Mat& map_bgr, const cv::Mat& scale_bgr_256x1, const std::string& title,
+                   const std::string& low, const std::string& high) {
+  const int h = std::max(map_bgr.rows, 160);
+  cv::Mat out(h, map_bgr.cols + kLegendWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  map_bgr.copyTo(out(cv::Rect(0, 0, map_bgr.cols, map_bgr.rows)));
+  const int bar_top = 24, bar_bottom = h - 24, bar_x = map_bgr.cols + 10;
+  for (int y = bar_top; y < bar_bottom; ++y) {
+    const int idx = 255 * (bar_bottom - 1 - y) / std::max(1, bar_bottom - 1 - bar_top);
+    const cv::Vec3b c = scale_bgr_256x1.at<cv::Vec3b>(idx, 0);
+    cv::rectangle(out, cv::Rect(bar_x, y, 16, 1), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+  }
+  cv::rectangle(out, cv::Rect(bar_x, bar_top, 16, bar_bottom - bar_top), cv::Scalar(0, 0, 0), 1);
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  cv::putText(out, high, {bar_x + 20, bar_top + 10}, font, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(out, low, {bar_x + 20, bar_bottom}, font, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(out, title, {map_bgr.cols + 4, 14}, font, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return out;
+}
+
+void requireFloat(const cv::Mat& m, const char* who) {
+  if (m.empty() || m.type() != CV_32F) throw std::invalid_argument(std::string(who) + ": expects a non-empty CV_32F matrix");
+}
+
+}  // namespace
+
+cv::Mat renderOccupancy(const cv::Mat& p_occupied, const std::string& title) {
+  requireFloat(p_occupied, "renderOccupancy");
+  cv::Mat grey, flipped;
+  p_occupied.convertTo(grey, CV_8U, -255.0, 255.0);  // p = 0 -> 255 (white), p = 1 -> 0 (black)
+  cv::flip(grey, flipped, 0);
+  cv::Mat bgr;
+  cv::cvtColor(flipped, bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat scale(256, 1, CV_8UC3);
+  for (int i = 0; i < 256; ++i) scale.at<cv::Vec3b>(i, 0) = cv::Vec3b(255 - i, 255 - i, 255 - i);
+  return withLegend(bgr, scale, title, "0 free", "1 occ");
+}
+
+cv::Mat renderScalar(const cv::Mat& values, double vmin, double vmax, const std::string& title) {
+  requireFloat(values, "renderScalar");
+  if (!(vmax > vmin)) throw std::invalid_argument("renderScalar: vmax must be > vmin");
+  cv::Mat scaled, flipped, bgr;
+  values.convertTo(scaled, CV_8U, 255.0 / (vmax - vmin), -255.0 * vmin / (vmax - vmin));  // saturates
+  cv::flip(scaled, flipped, 0);
+  cv::applyColorMap(flipped, bgr, cv::COLORMAP_VIRIDIS);
+  cv::Mat ramp(256, 1, CV_8U), scale;
+  for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(i, 0) = static_cast<unsigned char>(i);
+  cv::applyColorMap(ramp, scale, cv::COLORMAP_VIRIDIS);
+  return withLegend(bgr, scale, title, formatValue(vmin), formatValue(vmax));
+}
+
+void writeImage(const std::string& path, const cv::Mat& image) {
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? ".png" : path.substr(dot);
+  const std::string tmp = path + ".tmp" + ext;
+  bool ok = false;
+  try {
+    ok = cv::imwrite(tmp, image);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write image '" + path + "'");
+  }
+}
+
+}  // namespace hilbert_explorer

@@ -1,0 +1,589 @@
+#include "hilbert_explorer/mapping/sparse_bhm.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "hilbert_explorer/config_check.h"
+
+namespace hilbert_explorer {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Kernel neighbourhoods are evaluated with the separable form exp(-g dx^2) exp(-g dy^2) from a
+// stack buffer of this many lattice columns; validate() keeps 2 r_c / spacing + 2 within it.
+constexpr int kMaxNeighbourhoodSide = 64;
+
+double sigmoid(double a) { return 1.0 / (1.0 + std::exp(-a)); }
+
+// Jaakkola-Jordan lambda(xi) = (sigmoid(xi) - 1/2) / (2 xi) = tanh(xi / 2) / (4 xi); even in xi,
+// with the limit 1/8 - xi^2/96 near 0 (avoids 0/0).
+double jjLambda(double xi) {
+  xi = std::abs(xi);
+  if (xi < 1e-4) return 0.125 - xi * xi / 96.0;
+  return std::tanh(0.5 * xi) / (4.0 * xi);
+}
+
+std::int32_t floorDiv(std::int32_t a, std::int32_t b) {
+  std::int32_t q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+
+// Lattice indices whose kernel can reach coordinate c: ceil((c - r)/s) .. floor((c + r)/s).
+void latticeRange(double c, double r, double s, std::int32_t* lo, std::int32_t* hi) {
+  *lo = static_cast<std::int32_t>(std::ceil((c - r) / s));
+  *hi = static_cast<std::int32_t>(std::floor((c + r) / s));
+}
+
+// FNV-1a 64-bit over a byte range: detects truncation and corruption of saved maps.
+std::uint64_t fnv1a(const char* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(data[k]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+constexpr char kMagic[8] = {'H', 'E', 'B', 'H', 'M', 'A', 'P', '\n'};
+
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    buf_.insert(buf_.end(), p, p + sizeof(T));
+  }
+  template <typename T>
+  void putArray(const std::vector<T>& v) {
+    const char* p = reinterpret_cast<const char*>(v.data());
+    buf_.insert(buf_.end(), p, p + v.size() * sizeof(T));
+  }
+  std::vector<char>& bytes() { return buf_; }
+
+ private:
+  std::vector<char> buf_;
+};
+
+class Reader {
+ public:
+  Reader(const std::vector<char>& buf, std::size_t end, const std::string& path)
+      : buf_(buf), end_(end), path_(path) {}
+  template <typename T>
+  T get() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, buf_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <typename T>
+  void getArray(std::vector<T>* v, std::size_t n) {
+    if (n > (end_ - pos_) / sizeof(T)) fail("truncated (array of " + std::to_string(n) + ")");
+    v->resize(n);
+    std::memcpy(v->data(), buf_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+  }
+  std::size_t pos() const { return pos_; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("SparseBhm::load: '" + path_ + "' is " + what);
+  }
+
+ private:
+  void need(std::size_t n) const {
+    if (end_ - pos_ < n) fail("truncated");
+  }
+  const std::vector<char>& buf_;
+  std::size_t end_;
+  std::size_t pos_ = 0;
+  const std::string& path_;
+};
+
+}  // namespace
+
+double binaryEntropy(double p) {
+  if (p <= 0.0 || p >= 1.0) return 0.0;
+  return -p * std::log(p) - (1.0 - p) * std::log1p(-p);
+}
+
+double SparseBhm::Config::cutoffRadius() const { return std::sqrt(-std::log(kernel_cutoff) / gamma); }
+
+void SparseBhm::Config::validate() const {
+  requirePositive("SparseBhm::Config::hinge_spacing_m", hinge_spacing_m);
+  requirePositive("SparseBhm::Config::gamma", gamma);
+  requireField(kernel_cutoff > 0.0 && kernel_cutoff < 1.0, "SparseBhm::Config::kernel_cutoff", "in (0, 1)",
+               kernel_cutoff);
+  requirePositive("SparseBhm::Config::prior_variance", prior_variance);
+  requireField(em_iterations >= 1, "SparseBhm::Config::em_iterations", ">= 1", em_iterations);
+  requireField(cg_max_iterations >= 1, "SparseBhm::Config::cg_max_iterations", ">= 1", cg_max_iterations);
+  requireField(cg_relative_tolerance > 0.0 && cg_relative_tolerance < 1.0,
+               "SparseBhm::Config::cg_relative_tolerance", "in (0, 1)", cg_relative_tolerance);
+  requireField(block_size_hinges >= 1 && block_size_hinges <= 1024, "SparseBhm::Config::block_size_hinges",
+               "in [1, 1024]", block_size_hinges);
+  const double r = cutoffRadius();
+  // Every point must reach at least one hinge, or it would be silently ignored.
+  requireField(r >= 0.5 * std::sqrt(2.0) * hinge_spacing_m, "SparseBhm::Config::kernel_cutoff",
+               "small enough that the kernel radius sqrt(-ln(cutoff)/gamma) reaches half a lattice diagonal "
+               "(raise it, lower gamma or shrink hinge_spacing_m)",
+               kernel_cutoff);
+  requireField(2.0 * r / hinge_spacing_m + 2.0 <= kMaxNeighbourhoodSide, "SparseBhm::Config::gamma",
+               "large enough that a kernel spans at most 62 lattice steps (raise gamma or kernel_cutoff)", gamma);
+}
+
+SparseBhm::SparseBhm() : SparseBhm(Config()) {}
+
+SparseBhm::SparseBhm(const Config& config) : config_(config) {
+  config_.validate();
+  cutoff_radius_m_ = config_.cutoffRadius();
+  block_area_ = config_.block_size_hinges * config_.block_size_hinges;
+  bias_var_ = config_.use_bias ? config_.prior_variance : 0.0;
+}
+
+std::uint64_t SparseBhm::blockKey(std::int32_t bi, std::int32_t bj) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bi)) << 32) | static_cast<std::uint32_t>(bj);
+}
+
+std::int64_t SparseBhm::findSlot(const HingeIndex& h) const {
+  const std::int32_t B = config_.block_size_hinges;
+  const std::int32_t bi = floorDiv(h.i, B), bj = floorDiv(h.j, B);
+  const auto it = block_of_key_.find(blockKey(bi, bj));
+  if (it == block_of_key_.end()) return -1;
+  return static_cast<std::int64_t>(it->second) * block_area_ + (h.i - bi * B) + (h.j - bj * B) * B;
+}
+
+std::int64_t SparseBhm::slotOf(const HingeIndex& h, bool allocate) {
+  const std::int32_t B = config_.block_size_hinges;
+  const std::int32_t bi = floorDiv(h.i, B), bj = floorDiv(h.j, B);
+  const std::uint64_t key = blockKey(bi, bj);
+  auto it = block_of_key_.find(key);
+  if (it == block_of_key_.end()) {
+    if (!allocate) return -1;
+    const auto block = static_cast<std::int32_t>(block_keys_.size());
+    it = block_of_key_.emplace(key, block).first;
+    block_keys_.push_back(key);
+    means_.resize(means_.size() + block_area_, 0.0);
+    vars_.resize(vars_.size() + block_area_, config_.prior_variance);
+    local_of_slot_.resize(local_of_slot_.size() + block_area_, -1);
+  }
+  return static_cast<std::int64_t>(it->second) * block_area_ + (h.i - bi * B) + (h.j - bj * B) * B;
+}
+
+HingeIndex SparseBhm::nearestHinge(double x_m, double y_m) const {
+  return {static_cast<std::int32_t>(std::lround(x_m / config_.hinge_spacing_m)),
+          static_cast<std::int32_t>(std::lround(y_m / config_.hinge_spacing_m))};
+}
+
+Point2 SparseBhm::hingePosition(const HingeIndex& h) const {
+  return {h.i * config_.hinge_spacing_m, h.j * config_.hinge_spacing_m};
+}
+
+SparseBhm::UpdateStats SparseBhm::update(const std::vector<LabelledPoint>& points) {
+  return updateImpl(points, nullptr);
+}
+
+SparseBhm::UpdateStats SparseBhm::update(const std::vector<LabelledPoint>& points,
+                                         const std::function<bool(const HingeIndex&)>& is_selected) {
+  return updateImpl(points, &is_selected);
+}
+
+SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& points,
+                                             const std::function<bool(const HingeIndex&)>* is_selected) {
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    if (!std::isfinite(points[n].x_m) || !std::isfinite(points[n].y_m)) {
+      throw std::invalid_argument("SparseBhm::update: training point " + std::to_string(n) +
+                                  " has a non-finite coordinate");
+    }
+  }
+  UpdateStats stats;
+  ++scans_;
+  if (points.empty()) return stats;
+
+  // 1. Sparse feature rows over the active (selected) hinges; unselected hinges become a fixed
+  //    offset (mean and variance of their part of the logit).
+  const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
+  const std::size_t N = points.size();
+  active_slots_.clear();
+  row_ptr_.assign(1, 0);
+  col_.clear();
+  val_.clear();
+  offset_mean_.assign(N, 0.0);
+  offset_var_.assign(N, 0.0);
+  labels_.resize(N);
+  std::array<double, kMaxNeighbourhoodSide> ex{};
+  for (std::size_t n = 0; n < N; ++n) {
+    const double x = points[n].x_m, y = points[n].y_m;
+    labels_[n] = points[n].occupied ? 1.0 : 0.0;
+    std::int32_t i0, i1, j0, j1;
+    latticeRange(x, cutoff_radius_m_, s, &i0, &i1);
+    latticeRange(y, cutoff_radius_m_, s, &j0, &j1);
+    for (std::int32_t i = i0; i <= i1; ++i) ex[i - i0] = std::exp(-g * (x - i * s) * (x - i * s));
+    for (std::int32_t j = j0; j <= j1; ++j) {
+      const double ey = std::exp(-g * (y - j * s) * (y - j * s));
+      if (ey < cut) continue;
+      for (std::int32_t i = i0; i <= i1; ++i) {
+        const double phi = ex[i - i0] * ey;
+        if (phi < cut) continue;
+        const HingeIndex h{i, j};
+        if (is_selected == nullptr || (*is_selected)(h)) {
+          const std::int64_t slot = slotOf(h, true);
+          std::int32_t& local = local_of_slot_[slot];
+          if (local < 0) {
+            local = static_cast<std::int32_t>(active_slots_.size());
+            active_slots_.push_back(slot);
+          }
+          col_.push_back(local);
+          val_.push_back(phi);
+        } else {
+          const std::int64_t slot = findSlot(h);
+          offset_mean_[n] += phi * (slot >= 0 ? means_[slot] : 0.0);
+          offset_var_[n] += phi * phi * (slot >= 0 ? vars_[slot] : config_.prior_variance);
+        }
+      }
+    }
+    row_ptr_.push_back(static_cast<std::int32_t>(col_.size()));
+  }
+
+  // 2. Prior = current posterior (held fixed for the whole scan). The bias, if used, is the last
+  //    unknown and has feature 1 on every row.
+  const std::size_t K = active_slots_.size();
+  const bool bias = config_.use_bias;
+  const std::size_t M = K + (bias ? 1 : 0);
+  stats.points = N;
+  stats.active_hinges = M;
+  stats.feature_nnz = col_.size();
+  m0_.resize(M);
+  s0_.resize(M);
+  for (std::size_t k = 0; k < K; ++k) {
+    m0_[k] = means_[active_slots_[k]];
+    s0_[k] = vars_[active_slots_[k]];
+  }
+  if (bias) {
+    m0_[K] = bias_mean_;
+    s0_[K] = bias_var_;
+  }
+  mu_ = m0_;
+  s_post_ = s0_;
+
+  // Phi v over the active unknowns (bias included) -> phi_p_ (length N).
+  auto phiTimes = [&](const std::vector<double>& v, std::vector<double>& out) {
+    out.resize(N);
+    for (std::size_t n = 0; n < N; ++n) {
+      double acc = bias ? v[K] : 0.0;
+      for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) acc += val_[e] * v[col_[e]];
+      out[n] = acc;
+    }
+  };
+  std::vector<double>& lambda = xi_lambda_;
+  lambda.resize(N);
+
+  for (int em = 0; em < config_.em_iterations; ++em) {
+    // 3. xi from the current posterior: xi^2 = phi^T (S + mu mu^T) phi, including the offset.
+    for (std::size_t n = 0; n < N; ++n) {
+      double a = offset_mean_[n] + (bias ? mu_[K] : 0.0);
+      double v = offset_var_[n] + (bias ? s_post_[K] : 0.0);
+      for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) {
+        a += val_[e] * mu_[col_[e]];
+        v += val_[e] * val_[e] * s_post_[col_[e]];
+      }
+      lambda[n] = jjLambda(std::sqrt(v + a * a));
+    }
+    // 4. Precision diagonal and right-hand side of P mu = S0^-1 mu0 + Phi^T (y - 1/2 - 2 lambda off).
+    prec_.resize(M);
+    rhs_.resize(M);
+    for (std::size_t k = 0; k < M; ++k) {
+      prec_[k] = 1.0 / s0_[k];
+      rhs_[k] = m0_[k] / s0_[k];
+    }
+    for (std::size_t n = 0; n < N; ++n) {
+      const double t = labels_[n] - 0.5 - 2.0 * lambda[n] * offset_mean_[n];
+      for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) {
+        prec_[col_[e]] += 2.0 * lambda[n] * val_[e] * val_[e];
+        rhs_[col_[e]] += val_[e] * t;
+      }
+      if (bias) {
+        prec_[K] += 2.0 * lambda[n];
+        rhs_[K] += t;
+      }
+    }
+    // 5. Jacobi-preconditioned CG on the coupled system, warm-started at the current mean.
+    auto applyP = [&](const std::vector<double>& v, std::vector<double>& out) {
+      phiTimes(v, phi_p_);
+      out.resize(M);
+      for (std::size_t k = 0; k < M; ++k) out[k] = v[k] / s0_[k];
+      for (std::size_t n = 0; n < N; ++n) {
+        const double t = 2.0 * lambda[n] * phi_p_[n];
+        for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) out[col_[e]] += val_[e] * t;
+        if (bias) out[K] += t;
+      }
+    };
+    // The new variances 1 / P_kk are also the Jacobi preconditioner.
+    s_new_.resize(M);
+    for (std::size_t k = 0; k < M; ++k) s_new_[k] = 1.0 / prec_[k];
+    applyP(mu_, ap_);
+    r_.resize(M);
+    double bnorm2 = 0.0, rnorm2 = 0.0;
+    for (std::size_t k = 0; k < M; ++k) {
+      r_[k] = rhs_[k] - ap_[k];
+      bnorm2 += rhs_[k] * rhs_[k];
+      rnorm2 += r_[k] * r_[k];
+    }
+    std::vector<double>& z = z_;
+    z.resize(M);
+    p_.resize(M);
+    double rz = 0.0;
+    for (std::size_t k = 0; k < M; ++k) {
+      z[k] = r_[k] * s_new_[k];
+      p_[k] = z[k];
+      rz += r_[k] * z[k];
+    }
+    const double tol2 = config_.cg_relative_tolerance * config_.cg_relative_tolerance * bnorm2;
+    int it = 0;
+    while (it < config_.cg_max_iterations && rnorm2 > tol2) {
+      applyP(p_, ap_);
+      double pap = 0.0;
+      for (std::size_t k = 0; k < M; ++k) pap += p_[k] * ap_[k];
+      if (!(pap > 0.0)) break;  // P is SPD; a non-positive curvature means we are at round-off
+      const double alpha = rz / pap;
+      double rz_new = 0.0;
+      rnorm2 = 0.0;
+      for (std::size_t k = 0; k < M; ++k) {
+        mu_[k] += alpha * p_[k];
+        r_[k] -= alpha * ap_[k];
+        z[k] = r_[k] * s_new_[k];
+        rz_new += r_[k] * z[k];
+        rnorm2 += r_[k] * r_[k];
+      }
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (std::size_t k = 0; k < M; ++k) p_[k] = z[k] + beta * p_[k];
+      ++it;
+    }
+    stats.cg_iterations += it;
+    stats.cg_relative_residual = bnorm2 > 0.0 ? std::sqrt(rnorm2 / bnorm2) : 0.0;
+    s_post_.swap(s_new_);
+  }
+
+  // 6. Write the posterior back; reset the scratch index.
+  for (std::size_t k = 0; k < K; ++k) {
+    means_[active_slots_[k]] = mu_[k];
+    vars_[active_slots_[k]] = s_post_[k];
+    local_of_slot_[active_slots_[k]] = -1;
+  }
+  if (bias) {
+    bias_mean_ = mu_[K];
+    bias_var_ = s_post_[K];
+  }
+  return stats;
+}
+
+BhmPrediction SparseBhm::predict(double x, double y) const {
+  const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
+  const double prior_var = config_.prior_variance;
+  const std::int32_t B = config_.block_size_hinges;
+  std::int32_t i0, i1, j0, j1;
+  latticeRange(x, cutoff_radius_m_, s, &i0, &i1);
+  latticeRange(y, cutoff_radius_m_, s, &j0, &j1);
+  std::array<double, kMaxNeighbourhoodSide> ex{};
+  for (std::int32_t i = i0; i <= i1; ++i) ex[i - i0] = std::exp(-g * (x - i * s) * (x - i * s));
+  double mu_a = config_.use_bias ? bias_mean_ : 0.0;
+  double s2 = config_.use_bias ? bias_var_ : 0.0;
+  double prior_s2 = config_.use_bias ? prior_var : 0.0;
+  bool reached = false;
+  std::uint64_t cached_key = ~0ull;
+  std::int64_t cached_base = -1;
+  for (std::int32_t j = j0; j <= j1; ++j) {
+    const double ey = std::exp(-g * (y - j * s) * (y - j * s));
+    if (ey < cut) continue;
+    const std::int32_t bj = floorDiv(j, B);
+    for (std::int32_t i = i0; i <= i1; ++i) {
+      const double phi = ex[i - i0] * ey;
+      if (phi < cut) continue;
+      const std::int32_t bi = floorDiv(i, B);
+      const std::uint64_t key = blockKey(bi, bj);
+      if (key != cached_key) {
+        cached_key = key;
+        const auto it = block_of_key_.find(key);
+        cached_base = it == block_of_key_.end() ? -1 : static_cast<std::int64_t>(it->second) * block_area_;
+      }
+      prior_s2 += phi * phi * prior_var;
+      if (cached_base < 0) {
+        s2 += phi * phi * prior_var;
+        continue;
+      }
+      const std::int64_t slot = cached_base + (i - bi * B) + (j - bj * B) * B;
+      const double v = vars_[slot];
+      reached = reached || v < prior_var;
+      mu_a += phi * means_[slot];
+      s2 += phi * phi * v;
+    }
+  }
+  if (!reached) return {0.5, prior_s2};
+  return {sigmoid(mu_a / std::sqrt(1.0 + kPi * s2 / 8.0)), s2};
+}
+
+std::vector<BhmPrediction> SparseBhm::predict(const std::vector<Point2>& points) const {
+  std::vector<BhmPrediction> out(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) out[k] = predict(points[k].x_m, points[k].y_m);
+  return out;
+}
+
+GridPrediction SparseBhm::predictGrid(const GridSpec& grid) const {
+  requireField(grid.width >= 0 && grid.height >= 0, "GridSpec::width/height", ">= 0", grid.width);
+  requirePositive("GridSpec::resolution_m", grid.resolution_m);
+  GridPrediction out{cv::Mat(grid.height, grid.width, CV_32F), cv::Mat(grid.height, grid.width, CV_32F)};
+  for (int r = 0; r < grid.height; ++r) {
+    float* p = out.p_occupied.ptr<float>(r);
+    float* v = out.variance.ptr<float>(r);
+    const double y = grid.cellCentreY(r);
+    for (int c = 0; c < grid.width; ++c) {
+      const BhmPrediction pr = predict(grid.cellCentreX(c), y);
+      p[c] = static_cast<float>(pr.p_occupied);
+      v[c] = static_cast<float>(pr.variance);
+    }
+  }
+  return out;
+}
+
+bool SparseBhm::hingePosterior(const HingeIndex& h, double* mean, double* variance) const {
+  const std::int64_t slot = findSlot(h);
+  if (slot < 0) return false;
+  if (mean) *mean = means_[slot];
+  if (variance) *variance = vars_[slot];
+  return true;
+}
+
+void SparseBhm::forEachHinge(const std::function<void(const HingeIndex&, double, double)>& f) const {
+  const std::int32_t B = config_.block_size_hinges;
+  for (std::size_t b = 0; b < block_keys_.size(); ++b) {
+    const auto bi = static_cast<std::int32_t>(block_keys_[b] >> 32);
+    const auto bj = static_cast<std::int32_t>(block_keys_[b] & 0xffffffffu);
+    for (std::int32_t lj = 0; lj < B; ++lj) {
+      for (std::int32_t li = 0; li < B; ++li) {
+        const std::size_t slot = b * block_area_ + li + lj * B;
+        f(HingeIndex{bi * B + li, bj * B + lj}, means_[slot], vars_[slot]);
+      }
+    }
+  }
+}
+
+std::size_t SparseBhm::numUpdatedHinges() const {
+  return static_cast<std::size_t>(
+      std::count_if(vars_.begin(), vars_.end(), [&](double v) { return v < config_.prior_variance; }));
+}
+
+std::size_t SparseBhm::memoryBytes() const {
+  const std::size_t doubles = means_.capacity() + vars_.capacity() + m0_.capacity() + s0_.capacity() +
+                              prec_.capacity() + rhs_.capacity() + s_post_.capacity() + s_new_.capacity() + mu_.capacity() + r_.capacity() +
+                              z_.capacity() + p_.capacity() + ap_.capacity() + phi_p_.capacity() +
+                              xi_lambda_.capacity() + val_.capacity() + offset_mean_.capacity() +
+                              offset_var_.capacity() + labels_.capacity();
+  const std::size_t ints = local_of_slot_.capacity() + row_ptr_.capacity() + col_.capacity();
+  // unordered_map: one bucket pointer per bucket and one node (key, value, next, hash) per entry.
+  const std::size_t map_bytes = block_of_key_.bucket_count() * sizeof(void*) + block_of_key_.size() * 32;
+  return sizeof(*this) + doubles * sizeof(double) + ints * sizeof(std::int32_t) +
+         (active_slots_.capacity() + block_keys_.capacity()) * sizeof(std::uint64_t) + map_bytes;
+}
+
+void SparseBhm::save(const std::string& path) const {
+  Writer w;
+  for (char c : kMagic) w.put(c);
+  w.put(kFileVersion);
+  w.put(config_.hinge_spacing_m);
+  w.put(config_.gamma);
+  w.put(config_.kernel_cutoff);
+  w.put(config_.prior_variance);
+  w.put(static_cast<std::uint8_t>(config_.use_bias));
+  w.put(static_cast<std::int32_t>(config_.em_iterations));
+  w.put(static_cast<std::int32_t>(config_.cg_max_iterations));
+  w.put(config_.cg_relative_tolerance);
+  w.put(static_cast<std::int32_t>(config_.block_size_hinges));
+  w.put(bias_mean_);
+  w.put(bias_var_);
+  w.put(static_cast<std::uint64_t>(scans_));
+  w.put(static_cast<std::uint64_t>(block_keys_.size()));
+  w.putArray(block_keys_);
+  w.putArray(means_);
+  w.putArray(vars_);
+  const std::uint64_t sum = fnv1a(w.bytes().data(), w.bytes().size());
+  w.put(sum);
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("SparseBhm::save: cannot open '" + tmp + "' for writing");
+    out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("SparseBhm::save: write to '" + tmp + "' failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("SparseBhm::save: cannot rename '" + tmp + "' to '" + path + "'");
+  }
+}
+
+SparseBhm SparseBhm::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("SparseBhm::load: cannot open '" + path + "'");
+  std::vector<char> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (buf.size() < sizeof(kMagic) + sizeof(std::uint32_t) + sizeof(std::uint64_t) ||
+      std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) {
+    throw std::runtime_error("SparseBhm::load: '" + path + "' is not a hilbert_explorer map file");
+  }
+  std::uint32_t version;
+  std::memcpy(&version, buf.data() + sizeof(kMagic), sizeof(version));
+  if (version > kFileVersion) {
+    throw std::runtime_error("SparseBhm::load: '" + path + "' has format version " + std::to_string(version) +
+                             ", newer than this library's " + std::to_string(kFileVersion));
+  }
+  const std::size_t body = buf.size() - sizeof(std::uint64_t);
+  std::uint64_t stored_sum;
+  std::memcpy(&stored_sum, buf.data() + body, sizeof(stored_sum));
+  if (fnv1a(buf.data(), body) != stored_sum) {
+    throw std::runtime_error("SparseBhm::load: '" + path + "' is corrupt or truncated (checksum mismatch)");
+  }
+  Reader r(buf, body, path);
+  for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.get<char>();
+  r.get<std::uint32_t>();
+  Config c;
+  c.hinge_spacing_m = r.get<double>();
+  c.gamma = r.get<double>();
+  c.kernel_cutoff = r.get<double>();
+  c.prior_variance = r.get<double>();
+  c.use_bias = r.get<std::uint8_t>() != 0;
+  c.em_iterations = r.get<std::int32_t>();
+  c.cg_max_iterations = r.get<std::int32_t>();
+  c.cg_relative_tolerance = r.get<double>();
+  c.block_size_hinges = r.get<std::int32_t>();
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(std::string("holding an invalid config: ") + e.what());
+  }
+  SparseBhm map(c);
+  map.bias_mean_ = r.get<double>();
+  map.bias_var_ = r.get<double>();
+  map.scans_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+  const auto blocks = r.get<std::uint64_t>();
+  r.getArray(&map.block_keys_, blocks);
+  const std::size_t hinges = blocks * static_cast<std::size_t>(map.block_area_);
+  r.getArray(&map.means_, hinges);
+  r.getArray(&map.vars_, hinges);
+  if (r.pos() != body) r.fail("longer than its header says");
+  for (std::size_t b = 0; b < map.block_keys_.size(); ++b) {
+    if (!map.block_of_key_.emplace(map.block_keys_[b], static_cast<std::int32_t>(b)).second) {
+      r.fail("corrupt (duplicate block)");
+    }
+  }
+  map.local_of_slot_.assign(hinges, -1);
+  return map;
+}
+
+}  // namespace hilbert_explorer

@@ -1,0 +1,74 @@
+#include "hilbert_explorer/mapping/training_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hilbert_explorer/config_check.h"
+
+namespace hilbert_explorer {
+
+void ScanToTrainingData::Config::validate() const {
+  requireNonNegative("ScanToTrainingData::Config::min_range_m", min_range_m);
+  requirePositive("ScanToTrainingData::Config::max_range_m", max_range_m);
+  requireField(max_range_m > min_range_m, "ScanToTrainingData::Config::max_range_m", "> min_range_m",
+               max_range_m);
+  requirePositive("ScanToTrainingData::Config::free_sample_spacing_m", free_sample_spacing_m);
+}
+
+ScanToTrainingData::ScanToTrainingData(const Config& config) : config_(config) { config_.validate(); }
+
+std::vector<UsableBeam> ScanToTrainingData::usableBeams(const LaserScan& scan, TrainingData* counts) const {
+  if (!scan.no_return.empty() && scan.no_return.size() != scan.ranges_m.size()) {
+    throw std::invalid_argument("LaserScan::no_return has " + std::to_string(scan.no_return.size()) +
+                                " flags for " + std::to_string(scan.ranges_m.size()) + " ranges");
+  }
+  TrainingData local;
+  TrainingData& c = counts ? *counts : local;
+  std::vector<UsableBeam> beams;
+  beams.reserve(scan.ranges_m.size());
+  const double min_range_m = std::max(config_.min_range_m, scan.range_min_m);
+  const Pose2& T = scan.T_map_sensor;
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r) || r < 0.0) {
+      ++c.dropped_invalid;
+      continue;
+    }
+    const bool no_return = scan.isNoReturn(i) || r >= config_.max_range_m;
+    if (no_return && !config_.free_space_from_no_return) {
+      ++c.dropped_no_return;
+      continue;
+    }
+    if (!no_return && (r < min_range_m || r == 0.0)) {  // a zero-length beam carries no information
+      ++c.dropped_below_min;
+      continue;
+    }
+    const double length_m = no_return ? config_.max_range_m : r;
+    const double angle = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    beams.push_back({{T.x_m, T.y_m},
+                     {T.x_m + length_m * std::cos(angle), T.y_m + length_m * std::sin(angle)},
+                     length_m,
+                     !no_return});
+  }
+  c.beams_used = beams.size();
+  return beams;
+}
+
+TrainingData ScanToTrainingData::operator()(const LaserScan& scan) const {
+  TrainingData out;
+  const std::vector<UsableBeam> beams = usableBeams(scan, &out);
+  out.points.reserve(beams.size() * 4);
+  for (const UsableBeam& b : beams) {
+    if (b.hit) out.points.push_back({b.end.x_m, b.end.y_m, true});
+    const int n_free = std::max(1, static_cast<int>(std::floor(b.length_m / config_.free_sample_spacing_m)));
+    const double ux = (b.end.x_m - b.origin.x_m) / b.length_m, uy = (b.end.y_m - b.origin.y_m) / b.length_m;
+    for (int k = 0; k < n_free; ++k) {
+      const double t = b.length_m * (k + 0.5) / n_free;
+      out.points.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
+    }
+  }
+  return out;
+}
+
+}  // namespace hilbert_explorer
