@@ -183,16 +183,21 @@ Point2 SparseBhm::hingePosition(const HingeIndex& h) const {
 }
 
 SparseBhm::UpdateStats SparseBhm::update(const std::vector<LabelledPoint>& points) {
-  return updateImpl(points, nullptr);
+  return updateImpl(points, nullptr, false);
+}
+
+SparseBhm::UpdateStats SparseBhm::updateAllHinges(const std::vector<LabelledPoint>& points) {
+  return updateImpl(points, nullptr, true);
 }
 
 SparseBhm::UpdateStats SparseBhm::update(const std::vector<LabelledPoint>& points,
                                          const std::function<bool(const HingeIndex&)>& is_selected) {
-  return updateImpl(points, &is_selected);
+  return updateImpl(points, &is_selected, false);
 }
 
 SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& points,
-                                             const std::function<bool(const HingeIndex&)>* is_selected) {
+                                             const std::function<bool(const HingeIndex&)>* is_selected,
+                                             bool all_hinges) {
   for (std::size_t n = 0; n < points.size(); ++n) {
     if (!std::isfinite(points[n].x_m) || !std::isfinite(points[n].y_m)) {
       throw std::invalid_argument("SparseBhm::update: training point " + std::to_string(n) +
@@ -214,6 +219,12 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
   offset_mean_.assign(N, 0.0);
   offset_var_.assign(N, 0.0);
   labels_.resize(N);
+  if (all_hinges) {
+    for (std::size_t slot = 0; slot < means_.size(); ++slot) {
+      local_of_slot_[slot] = static_cast<std::int32_t>(active_slots_.size());
+      active_slots_.push_back(static_cast<std::int64_t>(slot));
+    }
+  }
   std::array<double, kMaxNeighbourhoodSide> ex{};
   for (std::size_t n = 0; n < N; ++n) {
     const double x = points[n].x_m, y = points[n].y_m;

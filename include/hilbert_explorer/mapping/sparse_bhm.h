@@ -129,6 +129,12 @@ class SparseBhm {
   UpdateStats update(const std::vector<LabelledPoint>& points,
                      const std::function<bool(const HingeIndex&)>& is_selected);
 
+  /// As update(points), but every hinge of every allocated block is solved for, as a plain BHM
+  /// over the whole map does (for comparison with the local update: the result is the same up to
+  /// CG round-off, since hinges the points do not reach only carry their prior, but the cost
+  /// grows with the map: O(numHinges() * cg_iterations)).
+  UpdateStats updateAllHinges(const std::vector<LabelledPoint>& points);
+
   /// Prediction at one point. O((2 r_c / spacing + 1)^2).
   BhmPrediction predict(double x_m, double y_m) const;
   /// Predictions at many points (same order).
@@ -175,7 +181,7 @@ class SparseBhm {
   std::int64_t slotOf(const HingeIndex& h, bool allocate);
   std::int64_t findSlot(const HingeIndex& h) const;
   UpdateStats updateImpl(const std::vector<LabelledPoint>& points,
-                         const std::function<bool(const HingeIndex&)>* is_selected);
+                         const std::function<bool(const HingeIndex&)>* is_selected, bool all_hinges);
 
   Config config_;
   double cutoff_radius_m_ = 0.0;
