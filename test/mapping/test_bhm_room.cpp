@@ -1,0 +1,92 @@
+// Mapping a simulated ground-truth room: held-out AUC of the BHM above a named bound and above the
+// discrete baselines; the map agrees with the ground truth in the middle of free space and on walls.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "hilbert_explorer/mapping/baselines.h"
+#include "hilbert_explorer/mapping/evaluation.h"
+#include "hilbert_explorer/mapping/sparse_bhm.h"
+#include "synthetic_room.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+constexpr double kMinRoomAuc = 0.995;  // BHM held-out AUC in the noisy room (measured 0.99999)
+constexpr double kMinGroundTruthAgreement = 0.95;
+constexpr unsigned kSeed = 2024;
+}  // namespace
+
+class RoomMapping : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::mt19937 rng(kSeed);
+    const auto poses = room_.tour(60);
+    for (const auto& T : poses) scans_.push_back(room_.scan(T, 180, 8.0, 0.02, rng));
+  }
+  he::test::SyntheticRoom room_;
+  std::vector<he::LaserScan> scans_;
+};
+
+TEST_F(RoomMapping, HeldOutAucAboveBoundAndBaselines) {
+  he::ScanToTrainingData::Config tc;
+  tc.max_range_m = 8.0;
+  tc.free_sample_spacing_m = 1.0;
+  const he::ScanToTrainingData train(tc);
+  tc.free_sample_spacing_m = 2.0;
+  const he::ScanToTrainingData test(tc);
+  he::SparseBhm bhm;
+  he::LogOddsGrid::Config gc;
+  gc.geometry = {-1.0, -1.0, 0.05, 240, 200};
+  he::LogOddsGrid grid(gc);
+  const auto held = he::holdoutEveryK(scans_.size(), 5);
+  std::vector<he::LabelledPoint> test_points;
+  for (std::size_t k = 0; k < scans_.size(); ++k) {
+    if (held[k]) {
+      const auto td = test(scans_[k]);
+      test_points.insert(test_points.end(), td.points.begin(), td.points.end());
+    } else {
+      bhm.update(train(scans_[k]).points);
+      grid.insert(train.usableBeams(scans_[k]));
+    }
+  }
+  std::vector<double> s_bhm, s_grid;
+  std::vector<std::uint8_t> y;
+  for (const auto& p : test_points) {
+    s_bhm.push_back(bhm.predict(p.x_m, p.y_m).p_occupied);
+    s_grid.push_back(grid.probability(p.x_m, p.y_m));
+    y.push_back(p.occupied);
+  }
+  const double auc_bhm = he::rocAuc(s_bhm, y), auc_grid = he::rocAuc(s_grid, y);
+  EXPECT_GT(auc_bhm, kMinRoomAuc);
+  EXPECT_GT(auc_bhm, auc_grid);
+  RecordProperty("auc_bhm", std::to_string(auc_bhm));
+  RecordProperty("auc_log_odds", std::to_string(auc_grid));
+}
+
+TEST_F(RoomMapping, AgreesWithGroundTruthAwayFromBoundaries) {
+  he::ScanToTrainingData::Config tc;
+  tc.max_range_m = 8.0;
+  tc.free_sample_spacing_m = 1.0;
+  const he::ScanToTrainingData train(tc);
+  he::SparseBhm bhm;
+  for (const auto& s : scans_) bhm.update(train(s).points);
+  int agree = 0, total = 0;
+  // Free cells well inside the room (> 0.4 m from any wall) and points on the walls seen by the tour.
+  for (double x = 0.5; x < 5.5; x += 0.2) {
+    for (double y = 0.5; y < 7.5; y += 0.2) {
+      if (room_.occupied(x, y, 0.4)) continue;
+      agree += bhm.predict(x, y).p_occupied < 0.5;
+      ++total;
+    }
+  }
+  for (double y = 0.5; y < 7.5; y += 0.2) {
+    agree += bhm.predict(0.0, y).p_occupied > 0.5;  // left wall
+    ++total;
+  }
+  for (double y = 2.2; y < 4.9; y += 0.2) {
+    agree += bhm.predict(6.0, y).p_occupied > 0.5;  // the box face the tour looks at
+    ++total;
+  }
+  EXPECT_GT(static_cast<double>(agree) / total, kMinGroundTruthAgreement);
+}

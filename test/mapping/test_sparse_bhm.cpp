@@ -1,0 +1,364 @@
+// SparseBhm against a brute-force dense oracle of the same update, property tests, bad input,
+// save / load.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "hilbert_explorer/mapping/sparse_bhm.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+
+constexpr double kOracleTol = 1e-8;     // sparse vs dense posterior (CG run to 1e-13)
+constexpr double kOrderTol = 1e-10;     // reordering points changes only round-off
+constexpr double kBitIdentical = 0.0;
+
+he::SparseBhm::Config tightConfig() {
+  he::SparseBhm::Config c;
+  c.hinge_spacing_m = 0.5;
+  c.gamma = 6.0;
+  c.cg_relative_tolerance = 1e-13;
+  c.cg_max_iterations = 2000;
+  c.block_size_hinges = 4;  // several blocks even on a small problem
+  return c;
+}
+
+std::vector<he::LabelledPoint> randomScan(std::mt19937& rng, int n, double x0, double x1, double y0, double y1) {
+  std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+  std::vector<he::LabelledPoint> pts;
+  for (int k = 0; k < n; ++k) {
+    const double x = ux(rng), y = uy(rng);
+    pts.push_back({x, y, (x + 0.5 * y) > 0.6 * (x1 + 0.5 * y1)});  // a straight "wall" boundary
+  }
+  return pts;
+}
+
+// Dense reference of the documented update, over every hinge of a fixed lattice window.
+class DenseOracle {
+ public:
+  DenseOracle(const he::SparseBhm::Config& c, int i0, int i1, int j0, int j1) : c_(c) {
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) hinges_.push_back({i, j});
+    const int M = static_cast<int>(hinges_.size()) + 1;  // + bias (last)
+    mu_ = Eigen::VectorXd::Zero(M);
+    s_ = Eigen::VectorXd::Constant(M, c.prior_variance);
+  }
+  Eigen::RowVectorXd features(double x, double y) const {
+    Eigen::RowVectorXd phi(hinges_.size() + 1);
+    for (std::size_t m = 0; m < hinges_.size(); ++m) {
+      const double dx = x - hinges_[m].i * c_.hinge_spacing_m, dy = y - hinges_[m].j * c_.hinge_spacing_m;
+      const double k = std::exp(-c_.gamma * (dx * dx + dy * dy));
+      phi[static_cast<Eigen::Index>(m)] = k < c_.kernel_cutoff ? 0.0 : k;
+    }
+    phi[static_cast<Eigen::Index>(hinges_.size())] = 1.0;
+    return phi;
+  }
+  void update(const std::vector<he::LabelledPoint>& pts) {
+    const Eigen::Index N = static_cast<Eigen::Index>(pts.size()), M = mu_.size();
+    Eigen::MatrixXd Phi(N, M);
+    Eigen::VectorXd y(N);
+    for (Eigen::Index n = 0; n < N; ++n) {
+      Phi.row(n) = features(pts[n].x_m, pts[n].y_m);
+      y[n] = pts[n].occupied ? 1.0 : 0.0;
+    }
+    const Eigen::VectorXd mu0 = mu_, s0 = s_;
+    for (int em = 0; em < c_.em_iterations; ++em) {
+      Eigen::VectorXd lam(N);
+      for (Eigen::Index n = 0; n < N; ++n) {
+        const double a = Phi.row(n).dot(mu_);
+        const double v = Phi.row(n).cwiseAbs2().dot(s_);
+        const double xi = std::sqrt(v + a * a);
+        lam[n] = (1.0 / (1.0 + std::exp(-xi)) - 0.5) / (2.0 * xi);
+      }
+      Eigen::MatrixXd P = Eigen::MatrixXd(s0.cwiseInverse().asDiagonal()) + 2.0 * Phi.transpose() * lam.asDiagonal() * Phi;
+      const Eigen::VectorXd rhs = s0.cwiseInverse().cwiseProduct(mu0) + Phi.transpose() * (y.array() - 0.5).matrix();
+      mu_ = P.ldlt().solve(rhs);
+      s_ = P.diagonal().cwiseInverse();
+    }
+  }
+  const std::vector<he::HingeIndex>& hinges() const { return hinges_; }
+  const Eigen::VectorXd& mu() const { return mu_; }
+  const Eigen::VectorXd& s() const { return s_; }
+
+ private:
+  he::SparseBhm::Config c_;
+  std::vector<he::HingeIndex> hinges_;
+  Eigen::VectorXd mu_, s_;
+};
+
+void expectMatchesOracle(const he::SparseBhm& map, const DenseOracle& oracle) {
+  for (std::size_t m = 0; m < oracle.hinges().size(); ++m) {
+    double mean = 0.0, var = map.config().prior_variance;
+    map.hingePosterior(oracle.hinges()[m], &mean, &var);
+    EXPECT_NEAR(mean, oracle.mu()[static_cast<Eigen::Index>(m)], kOracleTol) << "hinge " << m;
+    EXPECT_NEAR(var, oracle.s()[static_cast<Eigen::Index>(m)], kOracleTol) << "hinge " << m;
+  }
+  EXPECT_NEAR(map.biasMean(), oracle.mu()[oracle.mu().size() - 1], kOracleTol);
+  EXPECT_NEAR(map.biasVariance(), oracle.s()[oracle.s().size() - 1], kOracleTol);
+}
+
+}  // namespace
+
+TEST(SparseBhmOracle, CoupledMeanMatchesDenseSolveOverSequentialScans) {
+  for (int em : {1, 3}) {
+    he::SparseBhm::Config c = tightConfig();
+    c.em_iterations = em;
+    he::SparseBhm map(c);
+    // The window covers every hinge the points' kernels reach (radius < 1.1 m).
+    DenseOracle oracle(c, -4, 10, -4, 8);
+    std::mt19937 rng(42);
+    for (int scan = 0; scan < 4; ++scan) {
+      const auto pts = randomScan(rng, 40, 0.0, 3.0, 0.0, 2.0);
+      const auto st = map.update(pts);
+      oracle.update(pts);
+      EXPECT_LE(st.cg_relative_residual, 1e-12);
+      expectMatchesOracle(map, oracle);
+    }
+  }
+}
+
+TEST(SparseBhmOracle, SparseFeaturesMatchTruncatedKernel) {
+  const he::SparseBhm::Config c = tightConfig();
+  he::SparseBhm map(c);
+  DenseOracle oracle(c, -4, 10, -4, 8);
+  std::mt19937 rng(7);
+  const auto pts = randomScan(rng, 30, 0.0, 3.0, 0.0, 2.0);
+  map.update(pts);
+  oracle.update(pts);
+  // Prediction from the dense posterior, with the same formula.
+  for (double x = -0.5; x < 3.5; x += 0.37) {
+    for (double y = -0.5; y < 2.5; y += 0.41) {
+      const Eigen::RowVectorXd phi = oracle.features(x, y);
+      const double mu_a = phi.dot(oracle.mu()), s2 = phi.cwiseAbs2().dot(oracle.s());
+      const double p = 1.0 / (1.0 + std::exp(-mu_a / std::sqrt(1.0 + M_PI * s2 / 8.0)));
+      const auto pr = map.predict(x, y);
+      EXPECT_NEAR(pr.p_occupied, p, kOracleTol) << x << "," << y;
+      EXPECT_NEAR(pr.variance, s2, kOracleTol) << x << "," << y;
+    }
+  }
+}
+
+TEST(SparseBhmProperties, ProbabilitiesInUnitIntervalAndVariancePositive) {
+  he::SparseBhm map;
+  std::mt19937 rng(3);
+  for (int s = 0; s < 5; ++s) map.update(randomScan(rng, 200, -3.0, 3.0, -3.0, 3.0));
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  for (int k = 0; k < 2000; ++k) {
+    const auto pr = map.predict(u(rng), u(rng));
+    EXPECT_GE(pr.p_occupied, 0.0);
+    EXPECT_LE(pr.p_occupied, 1.0);
+    EXPECT_GT(pr.variance, 0.0);
+  }
+}
+
+TEST(SparseBhmProperties, VarianceShrinksWhereDataArrives) {
+  he::SparseBhm map;
+  std::mt19937 rng(5);
+  const auto pts = randomScan(rng, 100, 0.0, 2.0, 0.0, 2.0);
+  std::vector<double> before;
+  for (const auto& p : pts) before.push_back(map.predict(p.x_m, p.y_m).variance);
+  map.update(pts);
+  for (std::size_t k = 0; k < pts.size(); ++k) EXPECT_LT(map.predict(pts[k].x_m, pts[k].y_m).variance, before[k]);
+  // And again with a second pass over the same place.
+  std::vector<double> mid;
+  for (const auto& p : pts) mid.push_back(map.predict(p.x_m, p.y_m).variance);
+  map.update(pts);
+  for (std::size_t k = 0; k < pts.size(); ++k) EXPECT_LT(map.predict(pts[k].x_m, pts[k].y_m).variance, mid[k]);
+}
+
+TEST(SparseBhmProperties, PriorWhereNoDataArrived) {
+  he::SparseBhm map;
+  const double r = map.config().cutoffRadius();
+  const auto far_before = map.predict(50.0, -20.0);
+  EXPECT_EQ(far_before.p_occupied, 0.5);
+  std::mt19937 rng(9);
+  map.update(randomScan(rng, 100, 0.0, 2.0, 0.0, 2.0));
+  ASSERT_NE(map.biasMean(), 0.0);  // the learnt bias must not leak into unexplored space
+  for (const auto& q : {he::Point2{50.0, -20.0}, he::Point2{2.0 + 2.0 * r + 0.01, 1.0}, he::Point2{-1e4, 1e4}}) {
+    const auto pr = map.predict(q.x_m, q.y_m);
+    EXPECT_EQ(pr.p_occupied, 0.5) << q.x_m << "," << q.y_m;
+    EXPECT_GE(pr.variance, map.config().prior_variance);
+  }
+  EXPECT_EQ(map.predict(50.0, -20.0).variance, far_before.variance);
+}
+
+TEST(SparseBhmProperties, IndependentOfPointOrderWithinAScan) {
+  std::mt19937 rng(11);
+  const auto first = randomScan(rng, 150, 0.0, 4.0, 0.0, 3.0);
+  const auto second = randomScan(rng, 150, 1.0, 5.0, 0.5, 3.5);
+  he::SparseBhm a, b;
+  a.update(first);
+  a.update(second);
+  auto shuffled1 = first, shuffled2 = second;
+  std::shuffle(shuffled1.begin(), shuffled1.end(), rng);
+  std::reverse(shuffled2.begin(), shuffled2.end());
+  b.update(shuffled1);
+  b.update(shuffled2);
+  for (double x = -0.5; x < 5.5; x += 0.23) {
+    for (double y = -0.5; y < 4.0; y += 0.29) {
+      EXPECT_NEAR(a.predict(x, y).p_occupied, b.predict(x, y).p_occupied, kOrderTol);
+      EXPECT_NEAR(a.predict(x, y).variance, b.predict(x, y).variance, kOrderTol);
+    }
+  }
+}
+
+TEST(SparseBhmProperties, SelectionLeavesUnselectedHingesBitIdentical) {
+  he::SparseBhm map;
+  std::mt19937 rng(13);
+  map.update(randomScan(rng, 150, 0.0, 4.0, 0.0, 4.0));
+  std::map<std::pair<int, int>, std::pair<double, double>> before;
+  map.forEachHinge([&](const he::HingeIndex& h, double m, double v) { before[{h.i, h.j}] = {m, v}; });
+  const auto sel = [](const he::HingeIndex& h) { return h.i < 8; };  // x < 2 m
+  map.update(randomScan(rng, 150, 0.0, 4.0, 0.0, 4.0), sel);
+  std::size_t changed = 0;
+  map.forEachHinge([&](const he::HingeIndex& h, double m, double v) {
+    const auto it = before.find({h.i, h.j});
+    if (!sel(h)) {
+      ASSERT_NE(it, before.end());
+      EXPECT_EQ(m - it->second.first, kBitIdentical);
+      EXPECT_EQ(v - it->second.second, kBitIdentical);
+    } else if (it != before.end() && it->second.second != v) {
+      ++changed;
+    }
+  });
+  EXPECT_GT(changed, 0u);
+}
+
+TEST(SparseBhmProperties, AllHingesUpdateEqualsLocalUpdate) {
+  he::SparseBhm::Config c = tightConfig();
+  he::SparseBhm local(c), all(c);
+  std::mt19937 rng(17);
+  for (int s = 0; s < 3; ++s) {
+    const auto pts = randomScan(rng, 60, 2.0 * s, 2.0 * s + 3.0, 0.0, 2.0);
+    local.update(pts);
+    all.updateAllHinges(pts);
+  }
+  for (double x = -1.0; x < 8.0; x += 0.3) {
+    EXPECT_NEAR(local.predict(x, 1.0).p_occupied, all.predict(x, 1.0).p_occupied, kOracleTol);
+  }
+}
+
+TEST(SparseBhmConfig, EachInvalidFieldIsNamed) {
+  struct Case {
+    const char* field;
+    void (*mutate)(he::SparseBhm::Config&);
+  };
+  const Case cases[] = {
+      {"hinge_spacing_m", [](he::SparseBhm::Config& c) { c.hinge_spacing_m = 0.0; }},
+      {"hinge_spacing_m", [](he::SparseBhm::Config& c) { c.hinge_spacing_m = std::nan(""); }},
+      {"gamma", [](he::SparseBhm::Config& c) { c.gamma = -1.0; }},
+      {"gamma", [](he::SparseBhm::Config& c) { c.gamma = 0.001; }},  // kernel spans too many hinges
+      {"kernel_cutoff", [](he::SparseBhm::Config& c) { c.kernel_cutoff = 1.0; }},
+      {"kernel_cutoff", [](he::SparseBhm::Config& c) { c.kernel_cutoff = 0.9; }},  // misses points
+      {"prior_variance", [](he::SparseBhm::Config& c) { c.prior_variance = 0.0; }},
+      {"em_iterations", [](he::SparseBhm::Config& c) { c.em_iterations = 0; }},
+      {"cg_max_iterations", [](he::SparseBhm::Config& c) { c.cg_max_iterations = 0; }},
+      {"cg_relative_tolerance", [](he::SparseBhm::Config& c) { c.cg_relative_tolerance = 0.0; }},
+      {"block_size_hinges", [](he::SparseBhm::Config& c) { c.block_size_hinges = 0; }},
+  };
+  for (const Case& k : cases) {
+    he::SparseBhm::Config c;
+    k.mutate(c);
+    try {
+      he::SparseBhm map(c);
+      ADD_FAILURE() << "accepted a bad " << k.field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(k.field), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(he::SparseBhm::Config().validate());
+}
+
+TEST(SparseBhmInput, NonFiniteTrainingPointIsRefusedAndChangesNothing) {
+  he::SparseBhm map;
+  std::vector<he::LabelledPoint> pts = {{1.0, 1.0, true}, {std::nan(""), 0.0, false}};
+  EXPECT_THROW(map.update(pts), std::invalid_argument);
+  EXPECT_EQ(map.numHinges(), 0u);
+  EXPECT_EQ(map.predict(1.0, 1.0).p_occupied, 0.5);
+}
+
+class SparseBhmFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = ::testing::TempDir() + "he_bhm_" + std::to_string(::getpid()) + ".bhm";
+    std::mt19937 rng(21);
+    for (int s = 0; s < 3; ++s) map_.update(randomScan(rng, 200, -2.0, 3.0, -1.0, 2.0));
+    map_.save(path_);
+  }
+  void TearDown() override { std::remove(path_.c_str()); }
+  std::vector<char> bytes() const {
+    std::ifstream in(path_, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  void writeBytes(const std::vector<char>& b) const {
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    out.write(b.data(), static_cast<std::streamsize>(b.size()));
+  }
+  void expectLoadFails(const std::string& needle) const {
+    try {
+      he::SparseBhm::load(path_);
+      ADD_FAILURE() << "load accepted a bad file";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  }
+  std::string path_;
+  he::SparseBhm map_;
+};
+
+TEST_F(SparseBhmFile, LoadThenPredictIsBitIdentical) {
+  const he::SparseBhm loaded = he::SparseBhm::load(path_);
+  EXPECT_EQ(loaded.numHinges(), map_.numHinges());
+  EXPECT_EQ(loaded.scansIntegrated(), map_.scansIntegrated());
+  for (double x = -3.0; x < 4.0; x += 0.17) {
+    for (double y = -2.0; y < 3.0; y += 0.19) {
+      const auto a = map_.predict(x, y), b = loaded.predict(x, y);
+      EXPECT_EQ(a.p_occupied, b.p_occupied);
+      EXPECT_EQ(a.variance, b.variance);
+    }
+  }
+  // And it keeps mapping identically.
+  he::SparseBhm cont = he::SparseBhm::load(path_);
+  std::mt19937 rng(99);
+  const auto pts = randomScan(rng, 100, 0.0, 2.0, 0.0, 2.0);
+  map_.update(pts);
+  cont.update(pts);
+  EXPECT_EQ(map_.predict(1.0, 1.0).p_occupied, cont.predict(1.0, 1.0).p_occupied);
+}
+
+TEST_F(SparseBhmFile, TruncatedFileIsRefused) {
+  auto b = bytes();
+  b.resize(b.size() / 2);
+  writeBytes(b);
+  expectLoadFails("corrupt or truncated");
+}
+
+TEST_F(SparseBhmFile, CorruptFileIsRefused) {
+  auto b = bytes();
+  b[b.size() / 2] ^= 0x5a;
+  writeBytes(b);
+  expectLoadFails("corrupt");
+}
+
+TEST_F(SparseBhmFile, NewerVersionIsRefused) {
+  auto b = bytes();
+  const std::uint32_t newer = he::SparseBhm::kFileVersion + 1;
+  std::memcpy(b.data() + 8, &newer, sizeof(newer));
+  writeBytes(b);
+  expectLoadFails("newer");
+}
+
+TEST_F(SparseBhmFile, ForeignAndMissingFilesAreRefused) {
+  writeBytes({'P', '5', '\n', '1', ' ', '1', '\n', '2', '5', '5', '\n', 'x', 'y', 'z'});
+  expectLoadFails("not a hilbert_explorer map");
+  std::remove(path_.c_str());
+  expectLoadFails("cannot open");
+}

@@ -1,0 +1,99 @@
+// ScanToTrainingData: labelling, free-point sampling, and every kind of bad range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hilbert_explorer/mapping/training_data.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+constexpr double kPosTol = 1e-12;
+
+he::LaserScan scanOf(std::vector<double> ranges, double range_max = 30.0) {
+  he::LaserScan s;
+  s.T_map_sensor = {1.0, 2.0, M_PI / 2};
+  s.angle_min_rad = -M_PI / 2;
+  s.angle_increment_rad = M_PI / 180.0;
+  s.range_max_m = range_max;
+  s.ranges_m = std::move(ranges);
+  return s;
+}
+}  // namespace
+
+TEST(ScanToTrainingData, EndPointOccupiedAndFreePointsAlongTheBeam) {
+  he::ScanToTrainingData::Config c;
+  c.free_sample_spacing_m = 2.0;
+  const he::ScanToTrainingData f(c);
+  // Beam 0 points along the sensor's -90 deg = map +x (theta = 90 deg).
+  const auto td = f(scanOf({5.0}));
+  ASSERT_EQ(td.points.size(), 3u);  // 1 hit + floor(5 / 2) = 2 free
+  EXPECT_TRUE(td.points[0].occupied);
+  EXPECT_NEAR(td.points[0].x_m, 6.0, kPosTol);
+  EXPECT_NEAR(td.points[0].y_m, 2.0, kPosTol);
+  EXPECT_FALSE(td.points[1].occupied);
+  EXPECT_NEAR(td.points[1].x_m, 1.0 + 1.25, kPosTol);
+  EXPECT_NEAR(td.points[2].x_m, 1.0 + 3.75, kPosTol);
+  // A short beam still gets one free point (max(1, floor(d/2))).
+  EXPECT_EQ(f(scanOf({0.7})).points.size(), 2u);
+}
+
+TEST(ScanToTrainingData, BadRangesAreDroppedAndCounted) {
+  he::ScanToTrainingData::Config c;
+  c.min_range_m = 0.1;
+  const he::ScanToTrainingData f(c);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const auto td = f(scanOf({nan, inf, -inf, -1.0, 0.05, 0.0, 3.0}));
+  EXPECT_EQ(td.dropped_invalid, 4u);    // NaN, +inf, -inf, negative
+  EXPECT_EQ(td.dropped_below_min, 2u);  // 0.05 and 0 are below 0.1
+  EXPECT_EQ(td.beams_used, 1u);
+  for (const auto& p : td.points) {
+    EXPECT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.y_m));
+  }
+  // The sensor's own minimum counts too.
+  auto s = scanOf({0.3, 3.0});
+  s.range_min_m = 0.5;
+  EXPECT_EQ(he::ScanToTrainingData()(s).dropped_below_min, 1u);
+}
+
+TEST(ScanToTrainingData, NoReturnBeamsGiveFreePointsUpToMaxRangeOrAreDropped) {
+  he::ScanToTrainingData::Config c;
+  c.max_range_m = 8.0;
+  c.free_sample_spacing_m = 1.0;
+  auto s = scanOf({81.83, 12.0, 4.0}, 81.83);
+  s.no_return = {1, 0, 0};
+  const auto td = he::ScanToTrainingData(c)(s);
+  std::size_t occupied = 0;
+  for (const auto& p : td.points) {
+    occupied += p.occupied;
+    EXPECT_LE(std::hypot(p.x_m - 1.0, p.y_m - 2.0), 8.0 + kPosTol);
+  }
+  EXPECT_EQ(occupied, 1u);                   // only the 4 m beam returned within max range
+  EXPECT_EQ(td.points.size(), 8u + 8u + 5u);  // 8 + 8 free (no-return, beyond max), 4 free + 1 hit
+  c.free_space_from_no_return = false;
+  const auto dropped = he::ScanToTrainingData(c)(s);
+  EXPECT_EQ(dropped.dropped_no_return, 2u);
+  EXPECT_EQ(dropped.points.size(), 5u);
+}
+
+TEST(ScanToTrainingData, ConfigAndScanErrorsNameTheProblem) {
+  he::ScanToTrainingData::Config c;
+  c.free_sample_spacing_m = 0.0;
+  EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
+  c = {};
+  c.max_range_m = std::nan("");
+  EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
+  c = {};
+  c.min_range_m = 5.0;
+  c.max_range_m = 4.0;
+  try {
+    he::ScanToTrainingData f(c);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_range_m"), std::string::npos);
+  }
+  auto s = scanOf({1.0, 2.0});
+  s.no_return = {0};
+  EXPECT_THROW(he::ScanToTrainingData()(s), std::invalid_argument);
+}
