@@ -6,7 +6,10 @@
 /// points (label 0) are placed along the beam, `max(1, floor(d / free_sample_spacing_m))` of them
 /// for a beam of usable length d, at the centres of d/n strata (deterministic: no RNG, so a scan
 /// always gives the same points). With `free_sample_spacing_m = 2` this is exactly the free-point
-/// sampling of the Hilbert-map accuracy protocol.
+/// sampling of the Hilbert-map accuracy protocol (Ott); the default, 1 m, keeps the gap between a
+/// beam's free points within two kernel radii of the default SparseBhm, so the free space around
+/// the robot is never left at the prior (measured on the Intel log: held-out AUC 0.9955 at 1 m vs
+/// 0.9974 at 2 m, see docs/benchmarks.md).
 
 #include <cstddef>
 #include <vector>
@@ -52,7 +55,7 @@ class ScanToTrainingData {
   struct Config {
     double min_range_m = 0.0;              ///< ranges below max(this, scan.range_min_m) are dropped
     double max_range_m = 30.0;             ///< usable range; longer beams count as no-return
-    double free_sample_spacing_m = 2.0;    ///< one free point per this much beam length (>= 1 per beam)
+    double free_sample_spacing_m = 1.0;    ///< one free point per this much beam length (>= 1 per beam)
     bool free_space_from_no_return = true; ///< use no-return beams as free space up to max_range_m
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
