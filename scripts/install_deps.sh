@@ -7,7 +7,7 @@ set -euo pipefail
 core=(build-essential cmake ninja-build ccache pkg-config
       libeigen3-dev liboctomap-dev libfcl-dev libyaml-cpp-dev
       libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev python3)
 ros=(catkin libroscpp-dev libtf2-ros-dev libvisualization-msgs-dev libnav-msgs-dev
      libsensor-msgs-dev libgeometry-msgs-dev librostest-dev python3-roslaunch python3-rostest
      python3-rostopic rosout)
