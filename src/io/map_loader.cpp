@@ -1,0 +1,372 @@
+#include "hilbert_explorer/io/map_loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace hilbert_explorer {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+[[noreturn]] void yamlError(const std::string& path, const std::string& what) {
+  throw std::runtime_error("map YAML '" + path + "': " + what);
+}
+
+double yamlNumber(const YAML::Node& node, const std::string& key, const std::string& path) {
+  try {
+    const double v = node.as<double>();
+    if (!std::isfinite(v)) yamlError(path, "'" + key + "' must be a finite number");
+    return v;
+  } catch (const YAML::Exception&) {
+    yamlError(path, "'" + key + "' is not a number");
+  }
+}
+
+// 1..3 numbers from a YAML sequence (origin, start).
+std::vector<double> yamlNumbers(const YAML::Node& node, const std::string& key, const std::string& path,
+                                std::size_t min_count, std::size_t max_count) {
+  if (!node.IsSequence() || node.size() < min_count || node.size() > max_count) {
+    yamlError(path, "'" + key + "' must be a list of " + std::to_string(min_count) +
+                        (min_count == max_count ? "" : " to " + std::to_string(max_count)) + " numbers");
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node.size(); ++i) out.push_back(yamlNumber(node[i], key, path));
+  return out;
+}
+
+void writeBytesAtomic(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace
+
+void MapImageOptions::validate() const {
+  const auto fail = [](const std::string& field, const std::string& req, double got) {
+    throw std::invalid_argument("MapImageOptions::" + field + " must be " + req + " (got " + num(got) + ")");
+  };
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) fail("resolution_m", "finite and > 0", resolution_m);
+  if (!std::isfinite(origin.x_m)) fail("origin.x_m", "finite", origin.x_m);
+  if (!std::isfinite(origin.y_m)) fail("origin.y_m", "finite", origin.y_m);
+  if (!std::isfinite(origin.theta_rad)) fail("origin.theta_rad", "finite", origin.theta_rad);
+  if (!(occupied_thresh >= 0.0 && occupied_thresh <= 1.0)) fail("occupied_thresh", "in [0, 1]", occupied_thresh);
+  if (!(free_thresh >= 0.0 && free_thresh <= occupied_thresh)) {
+    fail("free_thresh", "in [0, occupied_thresh]", free_thresh);
+  }
+  if (start_marker_tolerance < 0 || start_marker_tolerance > 255) {
+    fail("start_marker_tolerance", "in [0, 255]", start_marker_tolerance);
+  }
+  if (start && (!std::isfinite(start->x_m) || !std::isfinite(start->y_m) || !std::isfinite(start->theta_rad))) {
+    throw std::invalid_argument("MapImageOptions::start must be finite");
+  }
+}
+
+Point2 LoadedMap::mapToGrid(const Point2& p_map) const {
+  if (origin_yaw_rad == 0.0) return p_map;
+  const double c = std::cos(origin_yaw_rad), s = std::sin(origin_yaw_rad);
+  const double dx = p_map.x_m - geometry.origin_x_m, dy = p_map.y_m - geometry.origin_y_m;
+  return {geometry.origin_x_m + c * dx + s * dy, geometry.origin_y_m - s * dx + c * dy};
+}
+
+Point2 LoadedMap::gridToMap(const Point2& p_grid) const {
+  if (origin_yaw_rad == 0.0) return p_grid;
+  const double c = std::cos(origin_yaw_rad), s = std::sin(origin_yaw_rad);
+  const double dx = p_grid.x_m - geometry.origin_x_m, dy = p_grid.y_m - geometry.origin_y_m;
+  return {geometry.origin_x_m + c * dx - s * dy, geometry.origin_y_m + s * dx + c * dy};
+}
+
+LoadedMap mapFromImage(const cv::Mat& image_in, const MapImageOptions& options, const std::string& name) {
+  options.validate();
+  if (image_in.empty() || image_in.cols <= 0 || image_in.rows <= 0) {
+    throw std::runtime_error("map image '" + name + "' is empty");
+  }
+  cv::Mat image;
+  if (image_in.depth() == CV_8U) {
+    image = image_in;
+  } else if (image_in.depth() == CV_16U) {
+    image_in.convertTo(image, CV_8U, 1.0 / 257.0);
+  } else {
+    throw std::runtime_error("map image '" + name + "' has an unsupported pixel depth (need 8 or 16 bits)");
+  }
+  const int n_channels = image.channels();
+  if (n_channels < 1 || n_channels > 4) {
+    throw std::runtime_error("map image '" + name + "' has " + std::to_string(n_channels) + " channels (need 1-4)");
+  }
+  const bool has_alpha = n_channels == 2 || n_channels == 4;
+  // map_server: trinary averages every channel (alpha included); scale leaves alpha out.
+  const int avg_channels = (options.mode == MapMode::kTrinary || !has_alpha) ? n_channels : n_channels - 1;
+  // map_server's "alpha" is the last channel of the pixel in its R,G,B(,A) order: for 3-channel
+  // images that is blue, which OpenCV stores first.
+  const int alpha_channel = n_channels == 1 ? -1 : (n_channels == 3 ? 0 : n_channels - 1);
+
+  LoadedMap map;
+  map.geometry.origin_x_m = options.origin.x_m;
+  map.geometry.origin_y_m = options.origin.y_m;
+  map.geometry.resolution_m = options.resolution_m;
+  map.geometry.size_x = image.cols;
+  map.geometry.size_y = image.rows;
+  map.origin_yaw_rad = options.origin.theta_rad;
+  map.image_path = name;
+  map.data.assign(static_cast<std::size_t>(image.cols) * static_cast<std::size_t>(image.rows), kMapUnknown);
+
+  const bool detect_marker = options.detect_start_marker && n_channels >= 3;
+  const int tol = options.start_marker_tolerance;
+  const auto& mk = options.start_marker_rgb;  // R, G, B
+  double marker_sum_x = 0.0, marker_sum_y = 0.0;
+  std::vector<std::size_t> marker_indices;
+
+  for (int row = 0; row < image.rows; ++row) {
+    const std::uint8_t* p = image.ptr<std::uint8_t>(row);
+    const int iy = image.rows - 1 - row;
+    for (int ix = 0; ix < image.cols; ++ix, p += n_channels) {
+      const std::size_t idx = map.geometry.index(ix, iy);
+      if (detect_marker && std::abs(p[2] - mk[0]) <= tol && std::abs(p[1] - mk[1]) <= tol &&
+          std::abs(p[0] - mk[2]) <= tol) {
+        map.data[idx] = kMapFree;
+        marker_indices.push_back(idx);
+        marker_sum_x += ix + 0.5;
+        marker_sum_y += iy + 0.5;
+        continue;
+      }
+      int color_sum = 0;
+      for (int k = 0; k < avg_channels; ++k) color_sum += p[k];
+      double color_avg = color_sum / static_cast<double>(avg_channels);
+      const int alpha = alpha_channel < 0 ? 1 : p[alpha_channel];
+      if (options.negate) color_avg = 255.0 - color_avg;
+      const double occ = (255.0 - color_avg) / 255.0;
+      std::int8_t value;
+      if (occ > options.occupied_thresh) {
+        value = kMapOccupied;
+      } else if (occ < options.free_thresh) {
+        value = kMapFree;
+      } else if (options.mode == MapMode::kTrinary || alpha < 1) {
+        value = kMapUnknown;
+      } else {
+        const double ratio = (occ - options.free_thresh) / (options.occupied_thresh - options.free_thresh);
+        value = static_cast<std::int8_t>(1.0 + 98.0 * ratio);
+      }
+      map.data[idx] = value;
+    }
+  }
+
+  map.marker_cells = marker_indices.size();
+  if (options.start) {
+    map.start = options.start;
+    map.start_source = "options";
+  } else if (!marker_indices.empty()) {
+    // Centroid of the marker; if that is not itself a marker cell (odd shapes, several patches),
+    // the marker cell nearest to it.
+    const double cx = marker_sum_x / static_cast<double>(marker_indices.size());
+    const double cy = marker_sum_y / static_cast<double>(marker_indices.size());
+    double best = std::numeric_limits<double>::infinity();
+    Point2 best_cell;
+    for (std::size_t idx : marker_indices) {
+      const int ix = static_cast<int>(idx % static_cast<std::size_t>(image.cols));
+      const int iy = static_cast<int>(idx / static_cast<std::size_t>(image.cols));
+      const double d2 = (ix + 0.5 - cx) * (ix + 0.5 - cx) + (iy + 0.5 - cy) * (iy + 0.5 - cy);
+      if (d2 < best) {
+        best = d2;
+        best_cell = {ix + 0.5, iy + 0.5};
+      }
+    }
+    Point2 p{cx, cy};
+    const std::size_t centroid_idx = map.geometry.index(static_cast<int>(std::floor(cx)), static_cast<int>(std::floor(cy)));
+    if (std::find(marker_indices.begin(), marker_indices.end(), centroid_idx) == marker_indices.end()) p = best_cell;
+    const Point2 grid{options.origin.x_m + p.x_m * options.resolution_m,
+                      options.origin.y_m + p.y_m * options.resolution_m};
+    const Point2 m = map.gridToMap(grid);
+    map.start = Pose2{m.x_m, m.y_m, 0.0};
+    map.start_source = "marker";
+  }
+  return map;
+}
+
+LoadedMap loadMapImage(const std::string& image_path, const MapImageOptions& options) {
+  options.validate();
+  std::error_code ec;
+  if (!fs::exists(image_path, ec)) throw std::runtime_error("map image '" + image_path + "' does not exist");
+  if (!fs::is_regular_file(image_path, ec)) throw std::runtime_error("map image '" + image_path + "' is not a file");
+  if (fs::file_size(image_path, ec) == 0) throw std::runtime_error("map image '" + image_path + "' is empty");
+  cv::Mat image;
+  try {
+    image = cv::imread(image_path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  if (image.empty()) {
+    throw std::runtime_error("map image '" + image_path + "' is not an image OpenCV can read");
+  }
+  return mapFromImage(image, options, image_path);
+}
+
+MapYaml parseMapYaml(const std::string& yaml_path) {
+  std::error_code ec;
+  if (!fs::exists(yaml_path, ec)) yamlError(yaml_path, "file does not exist");
+  if (!fs::is_regular_file(yaml_path, ec)) yamlError(yaml_path, "not a file");
+  YAML::Node doc;
+  try {
+    doc = YAML::LoadFile(yaml_path);
+  } catch (const YAML::Exception& e) {
+    yamlError(yaml_path, std::string("parse error: ") + e.what());
+  }
+  if (!doc.IsMap()) yamlError(yaml_path, "not a YAML mapping (empty or not a map_server file)");
+
+  MapYaml out;
+  MapImageOptions& o = out.options;
+  if (!doc["image"]) yamlError(yaml_path, "missing 'image'");
+  std::string image;
+  try {
+    image = doc["image"].as<std::string>();
+  } catch (const YAML::Exception&) {
+    yamlError(yaml_path, "'image' is not a string");
+  }
+  if (image.empty()) yamlError(yaml_path, "'image' is empty");
+  const fs::path image_p(image);
+  out.image_path = image_p.is_absolute() ? image : (fs::path(yaml_path).parent_path() / image_p).string();
+
+  if (!doc["resolution"]) yamlError(yaml_path, "missing 'resolution'");
+  o.resolution_m = yamlNumber(doc["resolution"], "resolution", yaml_path);
+  if (!(o.resolution_m > 0.0)) yamlError(yaml_path, "'resolution' must be > 0 (got " + num(o.resolution_m) + ")");
+
+  const auto missing = [&](const std::string& key, const std::string& def) {
+    out.warnings.push_back("map YAML '" + yaml_path + "': no '" + key + "' (map_server requires it), using " + def);
+  };
+  if (doc["origin"]) {
+    const auto v = yamlNumbers(doc["origin"], "origin", yaml_path, 3, 3);
+    o.origin = Pose2{v[0], v[1], v[2]};
+  } else {
+    missing("origin", "[0, 0, 0]");
+  }
+  if (doc["negate"]) {
+    const YAML::Node n = doc["negate"];
+    try {
+      o.negate = n.as<int>() != 0;
+    } catch (const YAML::Exception&) {
+      try {
+        o.negate = n.as<bool>();
+      } catch (const YAML::Exception&) {
+        yamlError(yaml_path, "'negate' must be 0, 1, true or false");
+      }
+    }
+  } else {
+    missing("negate", "0");
+  }
+  if (doc["occupied_thresh"]) {
+    o.occupied_thresh = yamlNumber(doc["occupied_thresh"], "occupied_thresh", yaml_path);
+  } else {
+    missing("occupied_thresh", num(o.occupied_thresh));
+  }
+  if (doc["free_thresh"]) {
+    o.free_thresh = yamlNumber(doc["free_thresh"], "free_thresh", yaml_path);
+  } else {
+    missing("free_thresh", num(o.free_thresh));
+  }
+  if (doc["mode"]) {
+    std::string mode;
+    try {
+      mode = doc["mode"].as<std::string>();
+    } catch (const YAML::Exception&) {
+      yamlError(yaml_path, "'mode' is not a string");
+    }
+    if (mode == "trinary") {
+      o.mode = MapMode::kTrinary;
+    } else if (mode == "scale") {
+      o.mode = MapMode::kScale;
+    } else if (mode == "raw") {
+      yamlError(yaml_path, "mode 'raw' gives no occupancy ground truth (use trinary or scale)");
+    } else {
+      yamlError(yaml_path, "invalid mode '" + mode + "' (trinary, scale)");
+    }
+  }
+  if (doc["start"]) {
+    const auto v = yamlNumbers(doc["start"], "start", yaml_path, 2, 3);
+    o.start = Pose2{v[0], v[1], v.size() > 2 ? v[2] : 0.0};
+  }
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    yamlError(yaml_path, e.what());
+  }
+  return out;
+}
+
+LoadedMap loadMapYaml(const std::string& yaml_path) {
+  MapYaml y = parseMapYaml(yaml_path);
+  LoadedMap map = loadMapImage(y.image_path, y.options);
+  map.yaml_path = yaml_path;
+  if (map.start_source == "options") map.start_source = "yaml";
+  map.warnings.insert(map.warnings.begin(), y.warnings.begin(), y.warnings.end());
+  return map;
+}
+
+LoadedMap loadMap(const std::string& path, const MapImageOptions& options) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".yaml" || ext == ".yml") return loadMapYaml(path);
+  return loadMapImage(path, options);
+}
+
+void saveMapYaml(const LoadedMap& map, const std::string& yaml_path, const std::string& image_file) {
+  map.geometry.validate();
+  if (map.data.size() != static_cast<std::size_t>(map.geometry.size_x) * static_cast<std::size_t>(map.geometry.size_y) ||
+      map.data.empty()) {
+    throw std::invalid_argument("saveMapYaml: map data size does not match its geometry");
+  }
+  cv::Mat img(map.geometry.size_y, map.geometry.size_x, CV_8UC1);
+  for (int iy = 0; iy < map.geometry.size_y; ++iy) {
+    std::uint8_t* row = img.ptr<std::uint8_t>(map.geometry.size_y - 1 - iy);
+    for (int ix = 0; ix < map.geometry.size_x; ++ix) {
+      const std::int8_t v = map.at(ix, iy);
+      row[ix] = v == kMapFree ? 254 : (v == kMapOccupied ? 0 : 205);
+    }
+  }
+  std::vector<std::uint8_t> buf;
+  const fs::path image_path = fs::path(yaml_path).parent_path() / image_file;
+  std::string ext = fs::path(image_file).extension().string();
+  if (ext.empty()) throw std::invalid_argument("saveMapYaml: image file '" + image_file + "' has no extension");
+  if (!cv::imencode(ext, img, buf)) throw std::runtime_error("cannot encode '" + image_path.string() + "'");
+  writeBytesAtomic(image_path.string(), std::string(buf.begin(), buf.end()));
+
+  std::ostringstream y;
+  y << std::setprecision(10);
+  y << "image: " << image_file << "\n"
+    << "resolution: " << map.geometry.resolution_m << "\n"
+    << "origin: [" << map.geometry.origin_x_m << ", " << map.geometry.origin_y_m << ", " << map.origin_yaw_rad << "]\n"
+    << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  if (map.start) y << "start: [" << map.start->x_m << ", " << map.start->y_m << ", " << map.start->theta_rad << "]\n";
+  writeBytesAtomic(yaml_path, y.str());
+}
+
+}  // namespace hilbert_explorer
