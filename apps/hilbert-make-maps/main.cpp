@@ -1,0 +1,229 @@
+// hilbert-make-maps: regenerates the project's own maps in data/maps/ (deterministically):
+//   office.pgm + office.yaml + office_tour.csv  an office floor (28 m x 18 m, 0.05 m/px): a corridor,
+//                                              ten rooms with doors, furniture, pillars, a
+//                                              diagonal cabinet; unknown (grey) outside the walls;
+//                                              the tour visits every room;
+//   maze.png + maze.yaml                       a 12 m x 12 m maze (0.1 m/px, 8 x 8 cells of 1.5 m),
+//                                              recursive backtracker with a fixed seed.
+// Usage: hilbert-make-maps [--out-dir data/maps] [--maze-seed 7]
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hilbert_explorer/io/map_loader.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+
+// A raster painted in world coordinates (metres, y up), cell values as in LoadedMap.
+struct Canvas {
+  he::LoadedMap map;
+  Canvas(double x0, double y0, double x1, double y1, double res, std::int8_t fill) {
+    map.geometry.origin_x_m = x0;
+    map.geometry.origin_y_m = y0;
+    map.geometry.resolution_m = res;
+    map.geometry.size_x = static_cast<int>(std::lround((x1 - x0) / res));
+    map.geometry.size_y = static_cast<int>(std::lround((y1 - y0) / res));
+    map.data.assign(static_cast<std::size_t>(map.geometry.size_x) * static_cast<std::size_t>(map.geometry.size_y), fill);
+  }
+  // Sets every cell whose centre satisfies `inside`.
+  void paint(const std::function<bool(double, double)>& inside, std::int8_t v) {
+    const auto& g = map.geometry;
+    for (int iy = 0; iy < g.size_y; ++iy) {
+      for (int ix = 0; ix < g.size_x; ++ix) {
+        const he::Point2 c = g.cellCentre(ix, iy);
+        if (inside(c.x_m, c.y_m)) map.data[g.index(ix, iy)] = v;
+      }
+    }
+  }
+  void rect(double x0, double y0, double x1, double y1, std::int8_t v) {
+    paint([=](double x, double y) { return x >= x0 && x < x1 && y >= y0 && y < y1; }, v);
+  }
+  void disk(double cx, double cy, double r, std::int8_t v) {
+    paint([=](double x, double y) { return (x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r; }, v);
+  }
+  // A wall of thickness t along the segment a-b.
+  void thickLine(double ax, double ay, double bx, double by, double t, std::int8_t v) {
+    paint(
+        [=](double x, double y) {
+          const double ex = bx - ax, ey = by - ay;
+          double u = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey);
+          u = std::fmin(1.0, std::fmax(0.0, u));
+          const double dx = ax + u * ex - x, dy = ay + u * ey - y;
+          return dx * dx + dy * dy < 0.25 * t * t;
+        },
+        v);
+  }
+  // Horizontal / vertical wall centred on a line, thickness t.
+  void hwall(double x0, double x1, double y, double t) { rect(x0 - t / 2, y - t / 2, x1 + t / 2, y + t / 2, he::kMapOccupied); }
+  void vwall(double x, double y0, double y1, double t) { rect(x - t / 2, y0 - t / 2, x + t / 2, y1 + t / 2, he::kMapOccupied); }
+};
+
+constexpr double kOuterWallM = 0.2;
+constexpr double kInnerWallM = 0.15;
+constexpr double kDoorM = 1.0;
+constexpr double kCorridorY0 = 7.5, kCorridorY1 = 10.0;
+constexpr double kCorridorMidY = 0.5 * (kCorridorY0 + kCorridorY1);
+
+struct Office {
+  he::LoadedMap map;
+  std::vector<he::Point2> tour;
+};
+
+Office makeOffice() {
+  Canvas cv(-0.5, -0.5, 28.5, 18.5, 0.05, he::kMapUnknown);
+  cv.rect(0.0, 0.0, 28.0, 18.0, he::kMapFree);
+  // Outer walls.
+  cv.hwall(0, 28, 0, kOuterWallM);
+  cv.hwall(0, 28, 18, kOuterWallM);
+  cv.vwall(0, 0, 18, kOuterWallM);
+  cv.vwall(28, 0, 18, kOuterWallM);
+  // Corridor walls, with a door per room.
+  const std::vector<double> top_doors = {2.5, 8.0, 13.5, 19.5, 25.5};
+  const std::vector<double> bottom_doors = {3.5, 9.0, 14.0, 19.5, 25.0};
+  cv.hwall(0, 28, kCorridorY1, kInnerWallM);
+  cv.hwall(0, 28, kCorridorY0, kInnerWallM);
+  for (double d : top_doors) cv.rect(d - kDoorM / 2, kCorridorY1 - 0.2, d + kDoorM / 2, kCorridorY1 + 0.2, he::kMapFree);
+  for (double d : bottom_doors) cv.rect(d - kDoorM / 2, kCorridorY0 - 0.2, d + kDoorM / 2, kCorridorY0 + 0.2, he::kMapFree);
+  // Room partitions: top row x = 5, 11, 16, 23; bottom row x = 7, 11, 17, 22.
+  for (double x : {5.0, 11.0, 16.0, 23.0}) cv.vwall(x, kCorridorY1, 18, kInnerWallM);
+  for (double x : {7.0, 11.0, 17.0, 22.0}) cv.vwall(x, 0, kCorridorY0, kInnerWallM);
+  // Internal doors: top rooms 3-4 (x = 16) at y = 16, bottom rooms 1-2 (x = 7) at y = 2.
+  cv.rect(15.8, 15.5, 16.2, 16.5, he::kMapFree);
+  cv.rect(6.8, 1.5, 7.2, 2.5, he::kMapFree);
+  // Pillars half in the corridor walls.
+  cv.disk(7.0, kCorridorY0, 0.25, he::kMapOccupied);
+  cv.disk(14.0 + 1.5, kCorridorY1, 0.25, he::kMapOccupied);
+  cv.disk(21.0, kCorridorY0, 0.25, he::kMapOccupied);
+  // Furniture.
+  cv.rect(1.7, 14.6, 3.3, 15.4, he::kMapOccupied);    // top 1: table
+  cv.rect(6.5, 16.5, 8.0, 17.3, he::kMapOccupied);    // top 2: desks
+  cv.rect(8.5, 16.5, 10.0, 17.3, he::kMapOccupied);
+  cv.rect(18.0, 13.0, 21.0, 15.0, he::kMapOccupied);  // top 4: meeting table
+  cv.thickLine(24.2, 17.0, 27.0, 14.2, kInnerWallM, he::kMapOccupied);  // top 5: diagonal cabinet
+  cv.disk(3.5, 4.0, 0.3, he::kMapOccupied);           // bottom 1: round pillar
+  cv.rect(0.2, 0.2, 3.0, 0.8, he::kMapOccupied);      //           bench
+  cv.rect(12.5, 1.5, 12.8, 5.5, he::kMapOccupied);    // bottom 3: shelves
+  cv.rect(14.5, 1.5, 14.8, 5.5, he::kMapOccupied);
+  cv.rect(24.0, 1.5, 24.15, 5.0, he::kMapOccupied);   // bottom 5: an L-shaped partition
+  cv.rect(24.0, 5.0, 26.5, 5.15, he::kMapOccupied);
+
+  Office o;
+  o.map = cv.map;
+  o.map.start = he::Pose2{1.5, kCorridorMidY, 0.0};
+  // The tour, eastwards along the corridor (y = 8.75), into every room and out again; every leg
+  // keeps at least 0.25 m between the robot (radius 0.2 m) and the walls and furniture.
+  o.tour = {
+      {1.5, 8.75},
+      // top 1 (door x = 2.5): around the table
+      {2.5, 8.75}, {2.5, 11.2}, {1.0, 12.5}, {1.0, 17.0}, {4.0, 17.0}, {4.0, 12.0}, {2.5, 11.2}, {2.5, 8.75},
+      // bottom 1 (door x = 3.5), through the internal door into bottom 2, out by its door (x = 9)
+      {3.5, 8.75}, {3.5, 6.3}, {1.2, 6.3}, {1.2, 1.5}, {5.8, 2.0}, {8.2, 2.0}, {10.0, 1.2}, {10.0, 5.5}, {9.0, 6.3},
+      {9.0, 8.75},
+      // top 2 (door x = 8)
+      {8.0, 8.75}, {8.0, 11.2}, {6.0, 12.0}, {6.0, 15.5}, {10.0, 15.5}, {10.0, 12.0}, {8.0, 11.2}, {8.0, 8.75},
+      // top 3 (door x = 13.5), through the internal door into top 4, out by its door (x = 19.5)
+      {13.5, 8.75}, {13.5, 11.2}, {12.0, 12.0}, {12.0, 17.0}, {14.8, 17.0}, {14.8, 16.0}, {17.2, 16.0}, {17.2, 17.3},
+      {22.3, 17.3}, {22.3, 11.2}, {19.5, 11.2}, {19.5, 8.75},
+      // bottom 3 (door x = 14): left aisle, along the bottom, right aisle
+      {14.0, 8.75}, {14.0, 6.3}, {11.8, 6.3}, {11.8, 0.9}, {15.9, 0.9}, {15.9, 6.3}, {14.0, 6.3}, {14.0, 8.75},
+      // bottom 4 (door x = 19.5)
+      {19.5, 8.75}, {19.5, 6.3}, {18.0, 6.0}, {18.0, 1.2}, {21.0, 1.2}, {21.0, 6.0}, {19.5, 6.3}, {19.5, 8.75},
+      // top 5 (door x = 25.5): behind the diagonal cabinet through its two gaps
+      {25.5, 8.75}, {25.5, 11.2}, {27.5, 12.0}, {27.5, 17.45}, {23.6, 17.45}, {23.6, 12.0}, {25.5, 11.2}, {25.5, 8.75},
+      // bottom 5 (door x = 25): around the L-shaped partition
+      {25.0, 8.75}, {25.0, 6.3}, {23.2, 5.8}, {23.2, 0.9}, {27.3, 0.9}, {27.3, 6.5}, {25.0, 6.5}, {25.0, 8.75},
+      {27.2, 8.75},
+  };
+  return o;
+}
+
+he::LoadedMap makeMaze(std::uint32_t seed) {
+  constexpr int kCells = 8;
+  constexpr double kCellM = 1.5, kWallM = 0.2;
+  Canvas cv(0.0, 0.0, kCells * kCellM, kCells * kCellM, 0.1, he::kMapFree);
+  // Recursive backtracker on an 8 x 8 grid; walls[cell][dir] for E, N (W/S are neighbours' E/N).
+  std::vector<int> east(kCells * kCells, 1), north(kCells * kCells, 1), seen(kCells * kCells, 0);
+  std::mt19937 rng(seed);  // bit-exact everywhere; no std::distribution (implementation-defined)
+  std::vector<int> stack = {0};
+  seen[0] = 1;
+  while (!stack.empty()) {
+    const int c = stack.back();
+    const int cx = c % kCells, cy = c / kCells;
+    std::vector<int> options;
+    if (cx + 1 < kCells && !seen[c + 1]) options.push_back(0);
+    if (cy + 1 < kCells && !seen[c + kCells]) options.push_back(1);
+    if (cx > 0 && !seen[c - 1]) options.push_back(2);
+    if (cy > 0 && !seen[c - kCells]) options.push_back(3);
+    if (options.empty()) {
+      stack.pop_back();
+      continue;
+    }
+    const int dir = options[rng() % options.size()];
+    const int n = dir == 0 ? c + 1 : dir == 1 ? c + kCells : dir == 2 ? c - 1 : c - kCells;
+    if (dir == 0) east[c] = 0;
+    if (dir == 1) north[c] = 0;
+    if (dir == 2) east[n] = 0;
+    if (dir == 3) north[n] = 0;
+    seen[n] = 1;
+    stack.push_back(n);
+  }
+  const double w = kWallM;
+  cv.rect(0, 0, kCells * kCellM, w, he::kMapOccupied);
+  cv.rect(0, kCells * kCellM - w, kCells * kCellM, kCells * kCellM, he::kMapOccupied);
+  cv.rect(0, 0, w, kCells * kCellM, he::kMapOccupied);
+  cv.rect(kCells * kCellM - w, 0, kCells * kCellM, kCells * kCellM, he::kMapOccupied);
+  for (int c = 0; c < kCells * kCells; ++c) {
+    const double x0 = (c % kCells) * kCellM, y0 = (c / kCells) * kCellM;
+    if (east[c] && c % kCells + 1 < kCells) cv.rect(x0 + kCellM - w / 2, y0 - w / 2, x0 + kCellM + w / 2, y0 + kCellM + w / 2, he::kMapOccupied);
+    if (north[c] && c / kCells + 1 < kCells) cv.rect(x0 - w / 2, y0 + kCellM - w / 2, x0 + kCellM + w / 2, y0 + kCellM + w / 2, he::kMapOccupied);
+  }
+  cv.map.start = he::Pose2{0.5 * kCellM, 0.5 * kCellM, 0.0};
+  return cv.map;
+}
+
+void writeTour(const std::string& path, const std::vector<he::Point2>& tour) {
+  std::ostringstream os;
+  os << "# office tour for hilbert-sim-log (x,y in metres, map frame); made by hilbert-make-maps\nx,y\n";
+  for (const auto& p : tour) os << p.x_m << "," << p.y_m << "\n";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << os.str();
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Regenerates the project's own maps (office, maze) and the office tour"};
+  std::string out_dir = "data/maps";
+  std::uint32_t maze_seed = 7;
+  app.add_option("--out-dir", out_dir, "output folder")->capture_default_str();
+  app.add_option("--maze-seed", maze_seed, "seed of the maze generator")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    std::filesystem::create_directories(out_dir);
+    const Office office = makeOffice();
+    he::saveMapYaml(office.map, out_dir + "/office.yaml", "office.pgm");
+    writeTour(out_dir + "/office_tour.csv", office.tour);
+    he::saveMapYaml(makeMaze(maze_seed), out_dir + "/maze.yaml", "maze.png");
+    std::cout << "wrote " << out_dir << "/{office.pgm,office.yaml,office_tour.csv,maze.png,maze.yaml}\n";
+  } catch (const std::exception& e) {
+    std::cerr << "hilbert-make-maps: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,108 @@
+// The pure-pursuit follower on simple paths, and the waypoint file reader's errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "hilbert_explorer/sim/pure_pursuit.h"
+
+using namespace hilbert_explorer;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDt = 0.05;
+
+// Runs the follower on an obstacle-free plane; returns the robot.
+UnicycleRobot follow(const std::vector<Point2>& path, const Pose2& start, double max_time_s, bool* done) {
+  UnicycleRobot robot(nullptr, start);
+  PurePursuit pp(path, PurePursuit::Config());
+  while (!pp.done() && robot.timeS() < max_time_s) robot.step(pp.command(robot.pose()), kDt);
+  *done = pp.done();
+  return robot;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("he_test_pure_pursuit_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace
+
+TEST(PurePursuit, ReachesTheEndOfAnLShapedPath) {
+  bool done = false;
+  const UnicycleRobot r = follow({{0, 0}, {5, 0}, {5, 4}}, {0, 0, 0}, 60.0, &done);
+  EXPECT_TRUE(done);
+  EXPECT_NEAR(r.pose().x_m, 5.0, 0.1);
+  EXPECT_NEAR(r.pose().y_m, 4.0, 0.1);
+  EXPECT_LT(r.pathLengthM(), 9.5);
+}
+
+TEST(PurePursuit, TurnsAroundWhenFacingAway) {
+  bool done = false;
+  const UnicycleRobot r = follow({{0, 0}, {-3, 0}}, {0, 0, 0}, 60.0, &done);
+  EXPECT_TRUE(done);
+  EXPECT_NEAR(r.pose().x_m, -3.0, 0.1);
+  EXPECT_NEAR(std::abs(r.pose().y_m), 0.0, 0.2);  // turned on the spot, not a wide loop
+}
+
+TEST(PurePursuit, FollowsALoopBackToItsStartInOrder) {
+  // The goal equals the start: done only after going round.
+  bool done = false;
+  const UnicycleRobot r = follow({{0, 0}, {3, 0}, {3, 3}, {0, 3}, {0, 0}}, {0, 0, 0}, 120.0, &done);
+  EXPECT_TRUE(done);
+  EXPECT_GT(r.pathLengthM(), 10.0);
+}
+
+TEST(PurePursuit, CommandsRespectTheLimits) {
+  PurePursuit::Config c;
+  c.cruise_speed_mps = 0.7;
+  c.max_angular_speed_radps = 0.8;
+  PurePursuit pp({{0, 0}, {0.3, 1.0}, {5, 5}}, c);
+  for (double th = -3.0; th <= 3.0; th += 0.25) {
+    const VelocityCommand cmd = pp.command({0.0, 0.0, th});
+    EXPECT_LE(std::abs(cmd.omega_radps), 0.8 + 1e-12);
+    EXPECT_LE(cmd.v_mps, 0.7 + 1e-12);
+    EXPECT_GE(cmd.v_mps, 0.0);
+  }
+}
+
+TEST(PurePursuit, BadInput) {
+  EXPECT_THROW(PurePursuit({}, PurePursuit::Config()), std::invalid_argument);
+  PurePursuit::Config c;
+  c.lookahead_m = 0.0;
+  try {
+    PurePursuit pp({{0, 0}}, c);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("PurePursuit::Config::lookahead_m"), std::string::npos);
+  }
+}
+
+TEST(WaypointsCsv, ReadsCommentsHeaderAndExtraColumns) {
+  const auto p = readWaypointsCsv(writeFile("ok.csv", "# a tour\nx,y\n1.5, 2\n\n-3,4.25,ignored\n"));
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[0].x_m, 1.5);
+  EXPECT_DOUBLE_EQ(p[1].y_m, 4.25);
+}
+
+TEST(WaypointsCsv, ErrorsNameTheFileAndLine) {
+  const auto error = [](const std::string& path) {
+    try {
+      readWaypointsCsv(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string bad = writeFile("bad.csv", "1,2\n3;4\n");
+  EXPECT_NE(error(bad).find(bad + ":2: expected"), std::string::npos) << error(bad);
+  const std::string nan = writeFile("nan.csv", "1,2\n3,abc\n");
+  EXPECT_NE(error(nan).find(":2: expected two numbers"), std::string::npos) << error(nan);
+  const std::string empty = writeFile("empty.csv", "# nothing\n");
+  EXPECT_NE(error(empty).find("no waypoints"), std::string::npos);
+  EXPECT_NE(error("/nonexistent/tour.csv").find("cannot open"), std::string::npos);
+  for (const char* f : {"ok.csv", "bad.csv", "nan.csv", "empty.csv"}) fs::remove(fs::temp_directory_path() / (std::string("he_test_pure_pursuit_") + f));
+}
