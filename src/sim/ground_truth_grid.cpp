@@ -164,8 +164,10 @@ void checkStartPose(const GroundTruthGrid& world, const Pose2& start, double rob
     throw std::invalid_argument("start pose " + formatPose(start) + buf);
   }
   if (world.diskCollides(Point2{start.x_m, start.y_m}, robot_radius_m)) {
-    throw std::invalid_argument("start pose " + formatPose(start) + " is inside a wall (or closer than the robot radius " +
-                                std::to_string(robot_radius_m) + " m to a wall or the map border)");
+    char buf[128];
+    std::snprintf(buf, sizeof buf, " is inside a wall (or closer than the robot radius %g m to a wall or the map border)",
+                  robot_radius_m);
+    throw std::invalid_argument("start pose " + formatPose(start) + buf);
   }
 }
 
