@@ -1,0 +1,338 @@
+#include "hilbert_explorer/mapping/fused_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/io/map_image.h"
+
+namespace hilbert_explorer {
+namespace {
+
+constexpr double kLn2 = 0.69314718055994530942;
+// Cell indices are int32; regions and windows must stay well inside that range.
+constexpr double kMaxCellIndex = 1e9;
+
+std::int32_t floorDiv(std::int32_t a, std::int32_t b) {
+  std::int32_t q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+
+std::int32_t cellIndex(double v, const char* who) {
+  if (!(std::abs(v) < kMaxCellIndex)) {
+    throw std::invalid_argument(std::string(who) + ": coordinate beyond the representable cell range");
+  }
+  return static_cast<std::int32_t>(std::floor(v));
+}
+
+}  // namespace
+
+// ---- ROS grid and pictures -------------------------------------------------------------------------
+
+void RosOccupancyConfig::validate() const {
+  requireField(free_threshold >= 0.0 && free_threshold < occupied_threshold, "RosOccupancyConfig::free_threshold",
+               "in [0, occupied_threshold)", free_threshold);
+  requireField(occupied_threshold <= 1.0, "RosOccupancyConfig::occupied_threshold", "<= 1", occupied_threshold);
+  requireField(max_known_variance > 0.0, "RosOccupancyConfig::max_known_variance", "> 0", max_known_variance);
+}
+
+RosOccupancyGrid toRosOccupancyGrid(const FusedMapWindow& w, const RosOccupancyConfig& config) {
+  config.validate();
+  RosOccupancyGrid out;
+  out.grid = w.grid;
+  const int H = w.grid.height, W = w.grid.width;
+  const auto sized = [&](const cv::Mat& m, int type) { return m.rows == H && m.cols == W && m.type() == type; };
+  if (!sized(w.p_occupied, CV_32F) || !sized(w.variance, CV_32F) || !sized(w.predicted, CV_8U)) {
+    throw std::invalid_argument("toRosOccupancyGrid: the window's matrices do not match its GridSpec");
+  }
+  out.data.resize(static_cast<std::size_t>(H) * static_cast<std::size_t>(W));
+  for (int r = 0; r < H; ++r) {
+    const float* p = w.p_occupied.ptr<float>(r);
+    const float* v = w.variance.ptr<float>(r);
+    const std::uint8_t* k = w.predicted.ptr<std::uint8_t>(r);
+    std::int8_t* o = out.data.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(W);
+    for (int c = 0; c < W; ++c) {
+      std::int8_t val = -1;
+      if (k[c] != 0 && p[c] != 0.5f && !(v[c] > config.max_known_variance)) {
+        if (config.trinary) {
+          if (p[c] >= config.occupied_threshold) val = 100;
+          else if (p[c] <= config.free_threshold) val = 0;
+        } else {
+          val = static_cast<std::int8_t>(std::clamp(std::lround(100.0 * p[c]), 0L, 100L));
+        }
+      }
+      o[c] = val;
+    }
+  }
+  return out;
+}
+
+cv::Mat renderEntropyImage(const cv::Mat& entropy) { return renderScalar(entropy, 0.0, kLn2, "entropy (nats)"); }
+
+cv::Mat renderFrontierDynamicsImage(const cv::Mat& fd) {
+  double vmax = 0.0;
+  if (!fd.empty()) cv::minMaxLoc(fd, nullptr, &vmax);
+  return renderScalar(fd, 0.0, std::max(vmax, 1e-3), "|P_t - P_t-1|");
+}
+
+// ---- FusedMap ---------------------------------------------------------------------------------------
+
+void FusedMap::Config::validate() const {
+  requirePositive("FusedMap::Config::resolution_m", resolution_m);
+  requireField(block_size_cells >= 1 && block_size_cells <= 1024, "FusedMap::Config::block_size_cells", "in [1, 1024]",
+               block_size_cells);
+  requireNonNegative("FusedMap::Config::unknown_variance", unknown_variance);
+}
+
+FusedMap::FusedMap() : FusedMap(Config()) {}
+
+FusedMap::FusedMap(const Config& config) : config_(config) {
+  config_.validate();
+  block_area_ = config_.block_size_cells * config_.block_size_cells;
+  unknown_entropy_ = static_cast<float>(binaryEntropy(0.5));
+}
+
+std::uint64_t FusedMap::blockKey(std::int32_t bx, std::int32_t by) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bx)) << 32) | static_cast<std::uint32_t>(by);
+}
+
+std::int64_t FusedMap::blockOf(std::int32_t bx, std::int32_t by) const {
+  const auto it = block_of_key_.find(blockKey(bx, by));
+  return it == block_of_key_.end() ? -1 : it->second;
+}
+
+std::int64_t FusedMap::allocateBlock(std::int32_t bx, std::int32_t by, std::size_t* new_blocks) {
+  const std::uint64_t key = blockKey(bx, by);
+  const auto it = block_of_key_.find(key);
+  if (it != block_of_key_.end()) return it->second;
+  const auto b = static_cast<std::int32_t>(block_keys_.size());
+  block_of_key_.emplace(key, b);
+  block_keys_.push_back(key);
+  fd_step_.push_back(step_);
+  const std::size_t n = p_.size() + static_cast<std::size_t>(block_area_);
+  p_.resize(n, 0.5f);
+  var_.resize(n, static_cast<float>(config_.unknown_variance));
+  ent_.resize(n, unknown_entropy_);
+  fd_.resize(n, 0.0f);
+  known_.resize(n, 0);
+  ++*new_blocks;
+  return b;
+}
+
+void FusedMap::stampBlock(std::size_t b) {
+  if (fd_step_[b] == step_) return;
+  const auto first = fd_.begin() + static_cast<std::ptrdiff_t>(b * static_cast<std::size_t>(block_area_));
+  std::fill(first, first + block_area_, 0.0f);
+  fd_step_[b] = step_;
+}
+
+template <typename F>
+void FusedMap::forRegionSegments(const ConvexRegion& region, std::size_t* new_blocks, F&& f) {
+  if (region.empty()) return;
+  const double res = config_.resolution_m;
+  const std::int32_t B = config_.block_size_cells;
+  // Cells whose centre (c + 0.5) * res lies in [lo, hi]: c in [ceil(lo/res - 0.5), floor(hi/res - 0.5)].
+  const std::int32_t cy0 = -cellIndex(-(region.minY() / res - 0.5), "FusedMap");
+  const std::int32_t cy1 = cellIndex(region.maxY() / res - 0.5, "FusedMap");
+  cellIndex(region.minX() / res, "FusedMap");
+  cellIndex(region.maxX() / res, "FusedMap");
+  for (std::int32_t cy = cy0; cy <= cy1; ++cy) {
+    double lo, hi;
+    if (!region.rowInterval((cy + 0.5) * res, &lo, &hi)) continue;
+    const std::int32_t cx0 = -cellIndex(-(lo / res - 0.5), "FusedMap");
+    const std::int32_t cx1 = cellIndex(hi / res - 0.5, "FusedMap");
+    const std::int32_t by = floorDiv(cy, B);
+    for (std::int32_t cx = cx0; cx <= cx1;) {
+      const std::int32_t bx = floorDiv(cx, B);
+      const std::int32_t seg_end = std::min(cx1, (bx + 1) * B - 1);
+      const std::int64_t b = allocateBlock(bx, by, new_blocks);
+      const std::size_t first = static_cast<std::size_t>(b) * static_cast<std::size_t>(block_area_) +
+                                static_cast<std::size_t>((cx - bx * B) + (cy - by * B) * B);
+      f(static_cast<std::size_t>(b), first, cx, seg_end, cy);
+      cx = seg_end + 1;
+    }
+  }
+}
+
+std::size_t FusedMap::allocate(const ConvexRegion& region) {
+  std::size_t new_blocks = 0;
+  forRegionSegments(region, &new_blocks, [](std::size_t, std::size_t, std::int32_t, std::int32_t, std::int32_t) {});
+  return new_blocks;
+}
+
+void FusedMap::writeCell(std::size_t slot, const BhmPrediction& pr, RefreshStats* stats) {
+  const auto p = static_cast<float>(pr.p_occupied);
+  const float change = std::abs(p - p_[slot]);
+  p_[slot] = p;
+  var_[slot] = static_cast<float>(pr.variance);
+  ent_[slot] = static_cast<float>(binaryEntropy(pr.p_occupied));
+  fd_[slot] = change;
+  if (known_[slot] == 0) {
+    known_[slot] = 1;
+    ++predicted_cells_;
+  }
+  ++stats->cells;
+  stats->max_change = std::max(stats->max_change, static_cast<double>(change));
+}
+
+FusedMap::RefreshStats FusedMap::refresh(const ConvexRegion& region, const CellPredictor& predictor) {
+  ++step_;
+  RefreshStats stats;
+  const double res = config_.resolution_m;
+  forRegionSegments(region, &stats.new_blocks,
+                    [&](std::size_t b, std::size_t first, std::int32_t cx0, std::int32_t cx1, std::int32_t cy) {
+                      stampBlock(b);
+                      const double y = (cy + 0.5) * res;
+                      for (std::int32_t cx = cx0; cx <= cx1; ++cx) {
+                        writeCell(first + static_cast<std::size_t>(cx - cx0), predictor((cx + 0.5) * res, y), &stats);
+                      }
+                    });
+  return stats;
+}
+
+FusedMap::RefreshStats FusedMap::refresh(const ConvexRegion& region, const SparseBhm& bhm) {
+  return refresh(region, [&bhm](double x, double y) { return bhm.predict(x, y); });
+}
+
+FusedMap::RefreshStats FusedMap::refreshAll(const CellPredictor& predictor) {
+  ++step_;
+  RefreshStats stats;
+  const double res = config_.resolution_m;
+  const std::int32_t B = config_.block_size_cells;
+  for (std::size_t b = 0; b < block_keys_.size(); ++b) {
+    stampBlock(b);
+    const auto bx = static_cast<std::int32_t>(block_keys_[b] >> 32);
+    const auto by = static_cast<std::int32_t>(block_keys_[b] & 0xffffffffu);
+    for (std::int32_t ly = 0; ly < B; ++ly) {
+      const double y = (by * B + ly + 0.5) * res;
+      const std::size_t row = b * static_cast<std::size_t>(block_area_) + static_cast<std::size_t>(ly * B);
+      for (std::int32_t lx = 0; lx < B; ++lx) {
+        writeCell(row + static_cast<std::size_t>(lx), predictor((bx * B + lx + 0.5) * res, y), &stats);
+      }
+    }
+  }
+  return stats;
+}
+
+FusedMap::RefreshStats FusedMap::refreshAll(const SparseBhm& bhm) {
+  return refreshAll([&bhm](double x, double y) { return bhm.predict(x, y); });
+}
+
+FusedCell FusedMap::at(double x, double y) const {
+  const double res = config_.resolution_m;
+  const std::int32_t B = config_.block_size_cells;
+  FusedCell c{0.5f, static_cast<float>(config_.unknown_variance), unknown_entropy_, 0.0f, false};
+  if (!std::isfinite(x) || !std::isfinite(y) || !(std::abs(x / res) < kMaxCellIndex) ||
+      !(std::abs(y / res) < kMaxCellIndex)) {
+    return c;
+  }
+  const auto cx = static_cast<std::int32_t>(std::floor(x / res));
+  const auto cy = static_cast<std::int32_t>(std::floor(y / res));
+  const std::int32_t bx = floorDiv(cx, B), by = floorDiv(cy, B);
+  const std::int64_t b = blockOf(bx, by);
+  if (b < 0) return c;
+  const std::size_t slot = static_cast<std::size_t>(b) * static_cast<std::size_t>(block_area_) +
+                           static_cast<std::size_t>((cx - bx * B) + (cy - by * B) * B);
+  c.p_occupied = p_[slot];
+  c.variance = var_[slot];
+  c.entropy = ent_[slot];
+  c.frontier_dynamics = fd_step_[static_cast<std::size_t>(b)] == step_ ? fd_[slot] : 0.0f;
+  c.predicted = known_[slot] != 0;
+  return c;
+}
+
+FusedMapWindow FusedMap::window(const GridSpec& grid) const {
+  requireField(grid.width >= 0 && grid.height >= 0, "GridSpec::width/height", ">= 0", grid.width);
+  requirePositive("GridSpec::resolution_m", grid.resolution_m);
+  FusedMapWindow w;
+  w.grid = grid;
+  w.p_occupied = cv::Mat(grid.height, grid.width, CV_32F);
+  w.variance = cv::Mat(grid.height, grid.width, CV_32F);
+  w.entropy = cv::Mat(grid.height, grid.width, CV_32F);
+  w.frontier_dynamics = cv::Mat(grid.height, grid.width, CV_32F);
+  w.predicted = cv::Mat(grid.height, grid.width, CV_8U);
+  for (int r = 0; r < grid.height; ++r) {
+    const double y = grid.cellCentreY(r);
+    float* p = w.p_occupied.ptr<float>(r);
+    float* v = w.variance.ptr<float>(r);
+    float* e = w.entropy.ptr<float>(r);
+    float* f = w.frontier_dynamics.ptr<float>(r);
+    std::uint8_t* k = w.predicted.ptr<std::uint8_t>(r);
+    for (int c = 0; c < grid.width; ++c) {
+      const FusedCell cell = at(grid.cellCentreX(c), y);
+      p[c] = cell.p_occupied;
+      v[c] = cell.variance;
+      e[c] = cell.entropy;
+      f[c] = cell.frontier_dynamics;
+      k[c] = cell.predicted ? 1 : 0;
+    }
+  }
+  return w;
+}
+
+GridSpec FusedMap::cellWindow(double min_x, double min_y, double max_x, double max_y) const {
+  requireField(std::isfinite(min_x) && std::isfinite(min_y) && std::isfinite(max_x) && std::isfinite(max_y) &&
+                   min_x <= max_x && min_y <= max_y,
+               "FusedMap::cellWindow bounds", "finite with min <= max", max_x - min_x);
+  const double res = config_.resolution_m;
+  const std::int32_t cx0 = cellIndex(min_x / res, "FusedMap::cellWindow");
+  const std::int32_t cy0 = cellIndex(min_y / res, "FusedMap::cellWindow");
+  const std::int32_t cx1 = cellIndex(max_x / res, "FusedMap::cellWindow");
+  const std::int32_t cy1 = cellIndex(max_y / res, "FusedMap::cellWindow");
+  GridSpec g;
+  g.resolution_m = res;
+  g.origin_x_m = cx0 * res;
+  g.origin_y_m = cy0 * res;
+  g.width = cx1 - cx0 + 1;
+  g.height = cy1 - cy0 + 1;
+  return g;
+}
+
+GridSpec FusedMap::extent() const {
+  GridSpec g;
+  g.resolution_m = config_.resolution_m;
+  if (block_keys_.empty()) return g;
+  const std::int32_t B = config_.block_size_cells;
+  std::int32_t bx0 = INT32_MAX, by0 = INT32_MAX, bx1 = INT32_MIN, by1 = INT32_MIN;
+  for (std::uint64_t key : block_keys_) {
+    const auto bx = static_cast<std::int32_t>(key >> 32);
+    const auto by = static_cast<std::int32_t>(key & 0xffffffffu);
+    bx0 = std::min(bx0, bx);
+    by0 = std::min(by0, by);
+    bx1 = std::max(bx1, bx);
+    by1 = std::max(by1, by);
+  }
+  g.origin_x_m = bx0 * B * config_.resolution_m;
+  g.origin_y_m = by0 * B * config_.resolution_m;
+  g.width = (bx1 - bx0 + 1) * B;
+  g.height = (by1 - by0 + 1) * B;
+  return g;
+}
+
+RosOccupancyGrid FusedMap::toRosOccupancyGrid(const GridSpec& grid, const RosOccupancyConfig& config) const {
+  return hilbert_explorer::toRosOccupancyGrid(window(grid), config);
+}
+
+void FusedMap::writeImages(const GridSpec& grid, const std::string& dir) const {
+  if (grid.width <= 0 || grid.height <= 0) throw std::invalid_argument("FusedMap::writeImages: empty window");
+  const FusedMapWindow w = window(grid);
+  const std::filesystem::path d(dir);
+  double vmax = 0.0;
+  cv::minMaxLoc(w.variance, nullptr, &vmax);
+  writeImage((d / "occupancy.png").string(), renderOccupancy(w.p_occupied));
+  writeImage((d / "variance.png").string(), renderScalar(w.variance, 0.0, std::max(vmax, 1e-6), "variance"));
+  writeImage((d / "entropy.png").string(), renderEntropyImage(w.entropy));
+  writeImage((d / "frontier_dynamics.png").string(), renderFrontierDynamicsImage(w.frontier_dynamics));
+}
+
+std::size_t FusedMap::memoryBytes() const {
+  const std::size_t floats = p_.capacity() + var_.capacity() + ent_.capacity() + fd_.capacity();
+  const std::size_t map_bytes = block_of_key_.bucket_count() * sizeof(void*) + block_of_key_.size() * 32;
+  return sizeof(*this) + floats * sizeof(float) + known_.capacity() +
+         (block_keys_.capacity() + fd_step_.capacity()) * sizeof(std::uint64_t) + map_bytes;
+}
+
+}  // namespace hilbert_explorer
