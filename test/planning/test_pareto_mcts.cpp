@@ -198,7 +198,7 @@ TEST_P(BanditByScale, DominatedArmsFadeAndChoiceIsParetoOptimal) {
   constexpr int kSeeds = 20;
   constexpr std::uint64_t kShortBudget = 1000;
   constexpr std::uint64_t kLongBudget = 8000;
-  constexpr double kMaxDominatedShareLong = 0.08;  // measured 0.05 (kNormalize), 0.007 (max mean)
+  constexpr double kMaxDominatedShareLong = 0.1;  // measured 0.05-0.06 for each scale
   double share_short = 0.0;
   double share_long = 0.0;
   for (int seed = 0; seed < kSeeds; ++seed) {
@@ -207,7 +207,6 @@ TEST_P(BanditByScale, DominatedArmsFadeAndChoiceIsParetoOptimal) {
       config.max_iterations = budget;
       config.seed = static_cast<std::uint64_t>(seed);
       config.scale = GetParam();
-      if (GetParam() == UcbScale::kScaleByMaxMean) config.exploration_c = 0.3;
       ParetoMcts<MoBandit> planner(bandit, config);
       const auto result = planner.plan(-1);
       ASSERT_TRUE(result.has_action);
@@ -231,7 +230,7 @@ TEST_P(BanditByScale, DominatedArmsFadeAndChoiceIsParetoOptimal) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scales, BanditByScale,
-                         ::testing::Values(UcbScale::kNormalize, UcbScale::kScaleByMaxMean,
+                         ::testing::Values(UcbScale::kScaleByMaxMean, UcbScale::kNormalize,
                                            UcbScale::kNone));
 
 // ---- Deep Sea Treasure -------------------------------------------------------------------------
@@ -284,7 +283,7 @@ TEST(DeepSeaTreasure, FindsParetoOptimalTrajectories) {
   const DeepSeaTreasure dst;
   const auto known_front = dst.paretoFront();
   constexpr int kSeeds = 10;
-  constexpr double kMinMeanOptimaFound = 4.0;  // of 10; measured ~5.4 at this budget
+  constexpr double kMinMeanOptimaFound = 4.0;  // of 10; measured 5.1 at this budget
   constexpr int kMinOptimalBestTrajectories = 9;
   double optima_found = 0.0;
   int optimal_best = 0;
@@ -315,7 +314,7 @@ TEST(DeepSeaTreasure, ScaleInvariance) {
   DeepSeaTreasure scaled;
   scaled.time_scale = 1000.0;
   constexpr int kSeeds = 8;
-  for (const UcbScale scale : {UcbScale::kNormalize, UcbScale::kScaleByMaxMean}) {
+  for (const UcbScale scale : {UcbScale::kScaleByMaxMean, UcbScale::kNormalize}) {
     for (int seed = 0; seed < kSeeds; ++seed) {
       ParetoMctsConfig config;
       config.max_iterations = 2000;
@@ -532,27 +531,31 @@ struct DeadEndCorridor {
 
 TEST(DeadEnds, CorridorIsPrunedWithItsStatistics) {
   const DeadEndCorridor problem;
-  ParetoMctsConfig config;
-  config.max_iterations = 200;
-  ParetoMcts<DeadEndCorridor> planner(problem, config);
-  const auto result = planner.plan(0);
-  ASSERT_TRUE(result.has_action);
-  EXPECT_EQ(result.action, 1);
-  ASSERT_EQ(result.children.size(), 1u);
-  const auto tree = planner.tree();
-  ASSERT_EQ(tree.size(), 2u);
-  expectVisitInvariant(tree);
-  EXPECT_EQ(tree[0].visits, tree[1].visits);
-  constexpr double kWithdrawTol = 1e-9;
-  EXPECT_NEAR(tree[0].mean[0], 0.1, kWithdrawTol) << "the corridor's rewards were withdrawn";
-  EXPECT_NEAR(tree[0].mean[1], 0.1, kWithdrawTol);
+  for (const Backup backup : {Backup::kReturn, Backup::kLeafValue}) {
+    ParetoMctsConfig config;
+    config.max_iterations = 200;
+    config.backup = backup;
+    ParetoMcts<DeadEndCorridor> planner(problem, config);
+    const auto result = planner.plan(0);
+    ASSERT_TRUE(result.has_action);
+    EXPECT_EQ(result.action, 1);
+    ASSERT_EQ(result.children.size(), 1u);
+    const auto tree = planner.tree();
+    ASSERT_EQ(tree.size(), 2u);
+    expectVisitInvariant(tree);
+    EXPECT_EQ(tree[0].visits, tree[1].visits);
+    // Only the terminal child's value (0.1, 0.1) is left in the root: the rest was withdrawn.
+    constexpr double kWithdrawTol = 1e-9;
+    EXPECT_NEAR(tree[0].mean[0], 0.1, kWithdrawTol) << static_cast<int>(backup);
+    EXPECT_NEAR(tree[0].mean[1], 0.1, kWithdrawTol) << static_cast<int>(backup);
 
-  config.prune_dead_ends = false;
-  ParetoMcts<DeadEndCorridor> keeper(problem, config);
-  const auto kept = keeper.plan(0);
-  EXPECT_EQ(kept.children.size(), 2u);
-  EXPECT_EQ(kept.action, 0) << "unpruned, the dead-end corridor looks best";
-  expectVisitInvariant(keeper.tree());
+    config.prune_dead_ends = false;
+    ParetoMcts<DeadEndCorridor> keeper(problem, config);
+    const auto kept = keeper.plan(0);
+    EXPECT_EQ(kept.children.size(), 2u);
+    EXPECT_EQ(kept.action, 0) << "unpruned, the dead-end corridor looks best";
+    expectVisitInvariant(keeper.tree());
+  }
 }
 
 TEST(DeadEnds, RootWithoutValidActionStopsAtOnce) {

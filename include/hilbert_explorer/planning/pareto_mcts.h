@@ -28,15 +28,20 @@
 /// Pareto UCB (Drugan & Nowe's Pareto UCB1 without the front-size factor): for each child i of a
 /// node with n visits, per objective k,
 ///   U_ik = mean'_ik + c_k * sqrt((4 ln n + ln D) / (2 n_i)),
-/// where mean' and c_k depend on `Config::scale` (`UcbScale`):
-///   - kNormalize (default): mean'_ik = (mean_ik - min_j mean_jk) / (max_j mean_jk - min_j mean_jk)
-///     over the siblings (0 when they are all equal), c_k = c. Invariant to any positive scale and
-///     any shift of each objective, so objectives of very different units mix fairly and c is on
-///     the [0, 1] scale of UCB1 (c = 1 is Auer's UCB1 for D = 1).
-///   - kScaleByMaxMean (the public code's choice): mean' = mean, c_k = c * max_j |mean_jk| (c when
-///     that is 0). Invariant to scaling, not to shifting; the magnitude keeps negative objectives
-///     (costs) from turning the exploration bonus into a penalty. The public demo used c = 0.3.
+/// where mean' and c_k depend on `Config::scale` (`UcbScale`); both scale-invariant variants make
+/// c a number on the [0, 1] scale of UCB1 whatever the objectives' units (c = 1 is Auer's UCB1):
+///   - kScaleByMaxMean (default; the public code's and the seed paper's choice): mean' = mean,
+///     c_k = c * max_j |mean_jk| over the siblings (c when that is 0), i.e. UCB1 on the means
+///     divided by the largest one. Invariant to scaling each objective, not to shifting it: meant
+///     for rewards measured from zero (information gains, costs); the magnitude keeps a negative
+///     objective (a cost) from turning the exploration bonus into a penalty.
+///   - kNormalize: mean'_ik = (mean_ik - lo_k) / (hi_k - lo_k), with lo_k, hi_k the smallest and
+///     largest mean of objective k seen anywhere in the tree so far (as MuZero's value
+///     normalisation; 0 while they are equal), c_k = c. Invariant to scaling and shifting each
+///     objective: use it when objectives have offsets or mixed signs.
 ///   - kNone: mean' = mean, c_k = c (plain Pareto UCB1; rewards should then lie in [0, 1]).
+/// (Normalising among the siblings only was tried and rejected: it stretches any gap between
+/// siblings, however insignificant, to the full [0, 1] and makes the search greedy and deep.)
 /// The children whose U vector no sibling dominates form the front; one of them is picked uniformly
 /// at random (seeded). With D = 1 the front is the argmax set: this is UCT.
 ///
@@ -81,8 +86,8 @@ using RewardVector = Eigen::Matrix<double, D, 1>;
 
 /// How the exploitation and exploration terms of Pareto UCB are scaled (see the file comment).
 enum class UcbScale {
-  kNormalize,       ///< means min-max normalised among siblings, per objective (default)
-  kScaleByMaxMean,  ///< c scaled per objective by the siblings' largest |mean| (public code)
+  kScaleByMaxMean,  ///< c scaled per objective by the siblings' largest |mean| (default)
+  kNormalize,       ///< means min-max normalised by the tree's range of means, per objective
   kNone,            ///< raw means, one c for all objectives
 };
 
@@ -113,10 +118,10 @@ struct ParetoMctsConfig {
   std::uint64_t max_iterations = 1000;
   /// Wall-clock budget per `plan` call in seconds (0 = none). Whichever budget ends first stops.
   double max_duration_s = 0.0;
-  /// Exploration weight c of Pareto UCB (>= 0). Its scale depends on `scale`; see the file comment.
+  /// Exploration weight c of Pareto UCB (>= 0); 1 is UCB1's (the public demo used 0.3: greedier).
   double exploration_c = 1.0;
-  /// Scale invariance of the UCB (default: per-objective normalisation of the means).
-  UcbScale scale = UcbScale::kNormalize;
+  /// Scale invariance of the UCB (default: c scaled by the siblings' largest mean).
+  UcbScale scale = UcbScale::kScaleByMaxMean;
   /// Rule for the final action and the best trajectory.
   FinalChoice final_choice = FinalChoice::kMostVisitedOnFront;
   /// What is backed up along the path (default: the discounted return).
@@ -448,6 +453,8 @@ class ParetoMcts {
   void reroot(std::int32_t new_root);
   bool iterate();
   void pruneDeadEnd(std::int32_t n);
+  void updateBounds(std::size_t n);
+  void resetBounds();
   bool isDeadEnd(std::int32_t n) const;
   void generateActions(std::int32_t n);
   std::int32_t addNode(std::int32_t parent, const Action& action, const State& state,
@@ -479,6 +486,8 @@ class ParetoMcts {
   std::vector<double> weight_;
   std::vector<double> ret_;
   std::vector<double> contrib_;
+  std::vector<double> mean_lo_;  ///< smallest / largest node mean seen in the tree, per objective
+  std::vector<double> mean_hi_;
   std::vector<std::size_t> front_;
   std::vector<std::int32_t> front_children_;
   Reward reward_scratch_;

@@ -32,8 +32,8 @@ std::string numberText(T value) {
                               got + ")");
 }
 
-/// Means whose spread among siblings is below this fraction of their magnitude count as equal
-/// under UcbScale::kNormalize (so rounding noise is not blown up to the full [0, 1] range).
+/// Under UcbScale::kNormalize, a spread of the tree's means below this fraction of their magnitude
+/// counts as no spread (so rounding noise is not blown up to the full [0, 1] range).
 constexpr double kFlatRangeRelTol = 1e-12;
 
 /// Largest pool index (node indices are int32).
@@ -137,6 +137,8 @@ ParetoMcts<P>::ParetoMcts(const P& problem, const Config& config)
   value_scratch_ = Reward::Zero(d_);
   ret_.assign(d, 0.0);
   contrib_.assign(d, 0.0);
+  mean_lo_.assign(d, std::numeric_limits<double>::infinity());
+  mean_hi_.assign(d, -std::numeric_limits<double>::infinity());
   scale_lo_.assign(d, 0.0);
   scale_hi_.assign(d, 0.0);
   weight_.assign(d, 0.0);
@@ -151,6 +153,13 @@ template <class P>
 void ParetoMcts<P>::reset() {
   pool_.clear();
   pruned_count_ = 0;
+  resetBounds();
+}
+
+template <class P>
+void ParetoMcts<P>::resetBounds() {
+  std::fill(mean_lo_.begin(), mean_lo_.end(), std::numeric_limits<double>::infinity());
+  std::fill(mean_hi_.begin(), mean_hi_.end(), -std::numeric_limits<double>::infinity());
 }
 
 // ---- planning ----------------------------------------------------------------------------------
@@ -287,6 +296,12 @@ void ParetoMcts<P>::reroot(std::int32_t new_root) {
   }
   std::swap(pool_, spare_);
   pruned_count_ = 0;
+  resetBounds();
+  if (config_.scale == UcbScale::kNormalize) {
+    for (std::size_t i = 0; i < pool_.nodes.size(); ++i) {
+      if (pool_.nodes[i].visits > 0) updateBounds(i);
+    }
+  }
 }
 
 template <class P>
@@ -453,6 +468,7 @@ bool ParetoMcts<P>::iterate() {
 
   // Backpropagation.
   const auto d = static_cast<std::size_t>(d_);
+  const bool track_bounds = config_.scale == UcbScale::kNormalize;
   for (std::size_t k = 0; k < d; ++k) ret_[k] = value_scratch_[static_cast<Eigen::Index>(k)];
   if (config_.backup == Backup::kLeafValue) {
     const double* reward = pool_.rewards.data() + leaf * d;
@@ -461,6 +477,7 @@ bool ParetoMcts<P>::iterate() {
       double* sum = pool_.sums.data() + static_cast<std::size_t>(m) * d;
       for (std::size_t k = 0; k < d; ++k) sum[k] += ret_[k];
       ++pool_.nodes[static_cast<std::size_t>(m)].visits;
+      if (track_bounds) updateBounds(static_cast<std::size_t>(m));
     }
     return true;
   }
@@ -473,8 +490,20 @@ bool ParetoMcts<P>::iterate() {
       sum[k] += ret_[k];
     }
     ++pool_.nodes[m].visits;
+    if (track_bounds) updateBounds(m);
   }
   return true;
+}
+
+template <class P>
+void ParetoMcts<P>::updateBounds(std::size_t n) {
+  const auto d = static_cast<std::size_t>(d_);
+  const double inv_visits = 1.0 / static_cast<double>(pool_.nodes[n].visits);
+  for (std::size_t k = 0; k < d; ++k) {
+    const double mean = pool_.sums[n * d + k] * inv_visits;
+    mean_lo_[k] = std::min(mean_lo_[k], mean);
+    mean_hi_[k] = std::max(mean_hi_[k], mean);
+  }
 }
 
 template <class P>
@@ -494,12 +523,8 @@ std::int32_t ParetoMcts<P>::selectChild(std::int32_t n) {
   switch (config_.scale) {
     case UcbScale::kNormalize:
       for (std::size_t k = 0; k < d; ++k) {
-        double lo = ucb_[k];
-        double hi = ucb_[k];
-        for (std::uint32_t i = 1; i < count; ++i) {
-          lo = std::min(lo, ucb_[i * d + k]);
-          hi = std::max(hi, ucb_[i * d + k]);
-        }
+        const double lo = mean_lo_[k];
+        const double hi = mean_hi_[k];
         const double range = hi - lo;
         if (range > detail::kFlatRangeRelTol * std::max(std::abs(lo), std::abs(hi))) {
           const double inv_range = 1.0 / range;
