@@ -1,6 +1,7 @@
 // hilbert-map: map a CARMEN laser log with the sparse Bayesian Hilbert Map, measure held-out
 // accuracy (and, with --baselines, that of a log-odds grid and OctoMap on the same split), write
-// pictures, a summary and optionally the saved map and point queries.
+// pictures, a summary and optionally the saved map and point queries. Mapping runs through the
+// real-time map (RealTimeHilbertMap: --hinges hull|box|all, fused map of --map-resolution).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,7 @@
 #include "hilbert_explorer/io/map_image.h"
 #include "hilbert_explorer/mapping/baselines.h"
 #include "hilbert_explorer/mapping/evaluation.h"
+#include "hilbert_explorer/mapping/realtime_hilbert_map.h"
 #include "hilbert_explorer/mapping/sparse_bhm.h"
 #include "hilbert_explorer/version.h"
 
@@ -99,6 +101,8 @@ int run(int argc, char** argv) {
   double holdout_fraction = 0.0, image_res = 0.05, baseline_res = 0.05;
   bool baselines = false, skip_malformed = false;
   std::string no_return = "free";
+  std::string hinges_mode = "hull";
+  double map_res = 0.1;
   he::SparseBhm::Config bhm;
   he::ScanToTrainingData::Config tdc;
   app.add_option("--carmen", carmen, "CARMEN log to map (FLASER lines)")->check(CLI::ExistingFile);
@@ -126,6 +130,13 @@ int run(int argc, char** argv) {
   app.add_option("--no-return", no_return, "beams beyond --max-range: 'free' (free space up to it) or 'drop'")
       ->check(CLI::IsMember({"free", "drop"}))
       ->capture_default_str();
+  app.add_option("--hinges", hinges_mode,
+                 "hinges each scan updates: 'hull' (enlarged convex hull, re-predicts only inside it), 'box', "
+                 "or 'all' (every hinge, whole map re-predicted: the plain BHM)")
+      ->check(CLI::IsMember({"hull", "box", "all"}))
+      ->capture_default_str();
+  app.add_option("--map-resolution", map_res, "cell size of the fused real-time map, m (<= --hinge-spacing)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -143,6 +154,7 @@ int run(int argc, char** argv) {
   nlohmann::json summary;
   summary["version"] = he::versionString();
   std::optional<he::SparseBhm> map;
+  std::optional<he::RealTimeHilbertMap> rt;  // log mode: the real-time map that builds `map`
   Bounds bounds;
   if (!load_path.empty()) {
     map.emplace(he::SparseBhm::load(load_path));
@@ -164,7 +176,12 @@ int run(int argc, char** argv) {
     he::ScanToTrainingData::Config test_cfg = tdc;  // Hilbert-map protocol: max(1, floor(d/2)) free points
     test_cfg.free_sample_spacing_m = 2.0;
     const he::ScanToTrainingData to_test_points(test_cfg);
-    map.emplace(bhm);
+    he::RealTimeHilbertMap::Config rt_cfg;
+    rt_cfg.bhm = bhm;
+    rt_cfg.selector.mode = he::parseHingeSelectionMode(hinges_mode);
+    rt_cfg.map.resolution_m = map_res;
+    rt_cfg.training = tdc;
+    rt.emplace(rt_cfg);
     std::optional<he::LogOddsGrid> grid;
     std::optional<he::OctoMapBaseline> octo;
     if (baselines) {
@@ -182,7 +199,7 @@ int run(int argc, char** argv) {
       octo.emplace(baseline_res);
     }
 
-    std::vector<double> t_points_ms, t_update_ms, t_grid_ms, t_octo_ms;
+    std::vector<double> t_points_ms, t_update_ms, t_grid_ms, t_octo_ms, t_rt_ms, t_select_ms, t_repredict_ms;
     std::vector<he::LabelledPoint> test_points;
     std::size_t train_points = 0, dropped = 0, cg_iters = 0, mapped = 0;
     he::ProgressBar bar("mapping", n);
@@ -196,9 +213,11 @@ int run(int argc, char** argv) {
       auto t0 = Clock::now();
       const he::TrainingData td = to_points(scan);
       t_points_ms.push_back(msSince(t0));
-      t0 = Clock::now();
-      const auto st = map->update(td.points);
-      t_update_ms.push_back(msSince(t0));
+      const auto st = rt->integrate(td.points, {scan.T_map_sensor.x_m, scan.T_map_sensor.y_m});
+      t_update_ms.push_back(st.update_ms);
+      t_select_ms.push_back(st.select_ms);
+      t_repredict_ms.push_back(st.repredict_ms);
+      t_rt_ms.push_back(st.totalMs());
       cg_iters += static_cast<std::size_t>(st.cg_iterations);
       train_points += td.points.size();
       dropped += td.dropped();
@@ -217,10 +236,11 @@ int run(int argc, char** argv) {
         t_octo_ms.push_back(msSince(t0));
       }
       char extra[64];
-      std::snprintf(extra, sizeof(extra), "%.2f ms/scan", t_update_ms.back());
+      std::snprintf(extra, sizeof(extra), "%.2f ms/scan", t_rt_ms.back());
       bar.update(k + 1, extra);
     }
     bar.finish();
+    map.emplace(rt->bhm());
     summary["log"] = carmen;
     summary["scans"] = n;
     summary["scans_mapped"] = mapped;
@@ -230,6 +250,17 @@ int run(int argc, char** argv) {
     summary["log_lines_skipped_malformed"] = log.skipped_malformed;
     summary["cg_iterations_per_scan"] = mapped ? static_cast<double>(cg_iters) / mapped : 0.0;
     summary["time_per_scan"] = {{"bhm_update", timingJson(t_update_ms)}, {"scan_to_points", timingJson(t_points_ms)}};
+    // The real-time map: selection + BHM update + re-prediction into the fused map, per scan.
+    summary["time_per_scan"]["realtime_map"] = {{"total", timingJson(t_rt_ms)},
+                                                {"hinge_selection", timingJson(t_select_ms)},
+                                                {"repredict", timingJson(t_repredict_ms)}};
+    summary["realtime_map"] = {{"hinges", hinges_mode},
+                               {"hull_margin_m", rt->selector().marginM()},
+                               {"map_resolution_m", rt->map().config().resolution_m},
+                               {"fused_cells", rt->map().numCells()},
+                               {"fused_cells_predicted", rt->map().numPredictedCells()},
+                               {"fused_blocks", rt->map().numBlocks()},
+                               {"fused_memory_bytes", rt->map().memoryBytes()}};
     if (baselines) {
       summary["time_per_scan"]["log_odds_grid"] = timingJson(t_grid_ms);
       summary["time_per_scan"]["octomap_insert"] = timingJson(t_octo_ms);
@@ -277,6 +308,21 @@ int run(int argc, char** argv) {
   he::writeImage((fs::path(out_dir) / "occupancy.png").string(), he::renderOccupancy(pred.p_occupied));
   he::writeImage((fs::path(out_dir) / "variance.png").string(),
                  he::renderScalar(pred.variance, 0.0, std::max(vmax, 1e-6), "variance"));
+  // Entropy of the same prediction; frontier dynamics |P_t - P_t-1| of the last mapped scan, from
+  // the fused real-time map (a loaded map has no last step).
+  cv::Mat entropy(pred.p_occupied.size(), CV_32F);
+  for (int r = 0; r < entropy.rows; ++r) {
+    for (int c = 0; c < entropy.cols; ++c) {
+      entropy.at<float>(r, c) = static_cast<float>(he::binaryEntropy(pred.p_occupied.at<float>(r, c)));
+    }
+  }
+  he::writeImage((fs::path(out_dir) / "entropy.png").string(), he::renderEntropyImage(entropy));
+  if (rt) {
+    he::writeImage((fs::path(out_dir) / "frontier_dynamics.png").string(),
+                   he::renderFrontierDynamicsImage(rt->map().window(gs).frontier_dynamics));
+  }
+  summary["images"] = rt ? nlohmann::json::array({"occupancy.png", "variance.png", "entropy.png", "frontier_dynamics.png"})
+                         : nlohmann::json::array({"occupancy.png", "variance.png", "entropy.png"});
 
   if (!query_path.empty()) {
     const auto pts = readQueryCsv(query_path);
