@@ -1,0 +1,282 @@
+// hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map
+// (RealTimeHilbertMap) in hull, box and all-hinges modes over a whole CARMEN log (by default the
+// Intel Research Lab log of ../shared/data). Writes a JSON report; docs/bench_realtime_map.md holds
+// the results and the commands. Exits 0 with "SKIPPED" when the log is absent.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hilbert_explorer/io/carmen_log.h"
+#include "hilbert_explorer/io/console.h"
+#include "hilbert_explorer/mapping/evaluation.h"
+#include "hilbert_explorer/mapping/realtime_hilbert_map.h"
+#include "hilbert_explorer/version.h"
+
+namespace he = hilbert_explorer;
+namespace fs = std::filesystem;
+
+namespace {
+
+// This file lives at <project>/apps/hilbert-realtime-bench/main.cpp; the shared data sits beside the
+// project (same convention as the tests' HE_SHARED_DATA_DIR).
+std::string defaultLogPath() {
+  return (fs::path(__FILE__).parent_path().parent_path().parent_path().parent_path() / "shared" / "data" / "logs" /
+          "intel.gfs.log")
+      .lexically_normal()
+      .string();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json timing(const std::vector<double>& ms) {
+  return {{"median_ms", quantile(ms, 0.5)}, {"p90_ms", quantile(ms, 0.9)}, {"count", ms.size()}};
+}
+
+std::vector<double> slice(const std::vector<double>& v, std::size_t first, std::size_t count) {
+  first = std::min(first, v.size());
+  const std::size_t last = std::min(v.size(), first + count);
+  return {v.begin() + static_cast<std::ptrdiff_t>(first), v.begin() + static_cast<std::ptrdiff_t>(last)};
+}
+
+struct ModeResult {
+  std::string mode;
+  nlohmann::json json;
+  std::vector<double> total_ms;
+  double auc_bhm = 0.0, auc_fused = 0.0;
+  he::FusedMapWindow final_window;
+};
+
+ModeResult runMode(he::HingeSelectionMode mode, const he::CarmenLog& log, const std::vector<bool>& held,
+                   const std::vector<he::LabelledPoint>& test_points, const he::RealTimeHilbertMap::Config& base,
+                   const std::string& images_dir) {
+  he::RealTimeHilbertMap::Config cfg = base;
+  cfg.selector.mode = mode;
+  he::RealTimeHilbertMap rt(cfg);
+  ModeResult res;
+  res.mode = he::toString(mode);
+  std::vector<double> select_ms, update_ms, repredict_ms, points_ms, cells, area;
+  std::vector<double> bias;
+  std::size_t cg = 0;
+  he::ProgressBar bar(res.mode, log.scans.size());
+  for (std::size_t k = 0; k < log.scans.size(); ++k) {
+    if (held[k]) continue;
+    const auto st = rt.integrate(log.scans[k]);
+    res.total_ms.push_back(st.totalMs());
+    select_ms.push_back(st.select_ms);
+    update_ms.push_back(st.update_ms);
+    repredict_ms.push_back(st.repredict_ms);
+    points_ms.push_back(st.points_ms);
+    cells.push_back(static_cast<double>(st.repredicted_cells));
+    area.push_back(st.region_area_m2);
+    bias.push_back(rt.bhm().biasMean());
+    cg += static_cast<std::size_t>(st.cg_iterations);
+    char extra[64];
+    std::snprintf(extra, sizeof(extra), "%.2f ms/scan", st.totalMs());
+    bar.update(k + 1, extra);
+  }
+  bar.finish();
+  const std::size_t n = res.total_ms.size();
+  const std::size_t w = std::min<std::size_t>(100, n);
+
+  // Held-out accuracy: the BHM itself, and the fused map as stored (what a planner reads).
+  std::vector<double> s_bhm, s_fused;
+  std::vector<std::uint8_t> labels;
+  for (const auto& p : test_points) {
+    labels.push_back(p.occupied ? 1 : 0);
+    s_bhm.push_back(rt.bhm().predict(p.x_m, p.y_m).p_occupied);
+    s_fused.push_back(rt.map().at(p.x_m, p.y_m).p_occupied);
+  }
+  res.auc_bhm = he::rocAuc(s_bhm, labels);
+  res.auc_fused = he::rocAuc(s_fused, labels);
+
+  // Staleness of the fused map: stored p vs a fresh prediction at every predicted cell.
+  const he::GridSpec ext = rt.map().extent();
+  res.final_window = rt.map().window(ext);
+  const he::GridPrediction fresh = rt.bhm().predictGrid(ext);
+  double max_diff = 0.0, sum_diff = 0.0;
+  std::size_t known = 0;
+  for (int r = 0; r < ext.height; ++r) {
+    for (int c = 0; c < ext.width; ++c) {
+      if (res.final_window.predicted.at<std::uint8_t>(r, c) == 0) continue;
+      const double d = std::abs(res.final_window.p_occupied.at<float>(r, c) - fresh.p_occupied.at<float>(r, c));
+      max_diff = std::max(max_diff, d);
+      sum_diff += d;
+      ++known;
+    }
+  }
+  if (!images_dir.empty()) {
+    const fs::path d = fs::path(images_dir) / res.mode;
+    fs::create_directories(d);
+    rt.map().writeImages(ext, d.string());
+  }
+
+  const auto& bhm = rt.bhm();
+  res.json = {
+      {"mode", res.mode},
+      {"scans_integrated", n},
+      {"per_scan_total", {{"run", timing(res.total_ms)},
+                          {"first_100", timing(slice(res.total_ms, 0, w))},
+                          {"last_100", timing(slice(res.total_ms, n - w, w))}}},
+      {"per_scan_parts_last_100", {{"select", timing(slice(select_ms, n - w, w))},
+                                   {"update", timing(slice(update_ms, n - w, w))},
+                                   {"repredict", timing(slice(repredict_ms, n - w, w))}}},
+      {"scan_to_points", timing(points_ms)},
+      {"repredicted_cells", {{"median_run", quantile(cells, 0.5)}, {"median_last_100", quantile(slice(cells, n - w, w), 0.5)}}},
+      {"reprediction_region_m2", {{"median_run", quantile(area, 0.5)}, {"p90_run", quantile(area, 0.9)}}},
+      {"cg_iterations_per_scan", n ? static_cast<double>(cg) / static_cast<double>(n) : 0.0},
+      {"held_out_auc", {{"bhm", res.auc_bhm}, {"fused_map", res.auc_fused}}},
+      {"fused_vs_fresh_prediction",
+       {{"max_abs_p_diff", max_diff}, {"mean_abs_p_diff", known ? sum_diff / static_cast<double>(known) : 0.0},
+        {"cells_compared", known}}},
+      {"bias_mean", {{"after_scan_1", bias.empty() ? 0.0 : bias.front()},
+                     {"after_scan_100", bias.size() >= 100 ? bias[99] : std::nan("")},
+                     {"final", bias.empty() ? 0.0 : bias.back()}}},
+      {"memory_end",
+       {{"hinges_allocated", bhm.numHinges()}, {"hinges_updated", bhm.numUpdatedHinges()},
+        {"bhm_bytes", bhm.memoryBytes()}, {"cells_allocated", rt.map().numCells()},
+        {"cells_predicted", rt.map().numPredictedCells()}, {"fused_map_bytes", rt.map().memoryBytes()},
+        {"total_bytes", rt.memoryBytes()}}},
+  };
+  return res;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map"};
+  app.set_version_flag("--version", std::string("hilbert-realtime-bench ") + he::versionString());
+  std::string log_path = defaultLogPath(), out_path, images_dir, modes_arg = "hull,box,all", no_return = "drop";
+  std::size_t max_scans = 0, holdout_every = 10;
+  he::RealTimeHilbertMap::Config cfg;
+  cfg.training.max_range_m = 40.0;
+  app.add_option("--log", log_path, "CARMEN log (default: the shared Intel log)")->capture_default_str();
+  app.add_option("--modes", modes_arg, "comma-separated hinge modes to run: hull, box, all")->capture_default_str();
+  app.add_option("--max-scans", max_scans, "use only the first N scans of the log (0: all)")->capture_default_str();
+  app.add_option("--holdout-every", holdout_every, "hold out every K-th scan for AUC (K >= 2)")->capture_default_str();
+  app.add_option("--map-resolution", cfg.map.resolution_m, "fused-map cell size, m")->capture_default_str();
+  app.add_option("--max-range", cfg.training.max_range_m, "usable beam range, m")->capture_default_str();
+  app.add_option("--free-spacing", cfg.training.free_sample_spacing_m, "one free training point per this much beam, m")
+      ->capture_default_str();
+  app.add_option("--no-return", no_return, "beams beyond --max-range: 'drop' (Intel protocol) or 'free'")
+      ->check(CLI::IsMember({"free", "drop"}))
+      ->capture_default_str();
+  app.add_option("--out", out_path, "write the JSON report here too (atomically)");
+  app.add_option("--images", images_dir, "write each mode's final fused-map PNGs into DIR/<mode>/");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (holdout_every < 2) throw std::invalid_argument("--holdout-every must be >= 2");
+  if (!fs::exists(log_path)) {
+    std::cout << "hilbert-realtime-bench: SKIPPED: log '" << log_path << "' not found" << std::endl;
+    return 0;
+  }
+  cfg.training.free_space_from_no_return = no_return == "free";
+  cfg.validate();
+  std::vector<he::HingeSelectionMode> modes;
+  {
+    std::stringstream ss(modes_arg);
+    std::string m;
+    while (std::getline(ss, m, ',')) modes.push_back(he::parseHingeSelectionMode(m));
+    if (modes.empty()) throw std::invalid_argument("--modes is empty");
+  }
+
+  he::CarmenLog log = he::readCarmenLog(log_path);
+  if (log.scans.empty()) throw std::runtime_error("'" + log_path + "' holds no FLASER scans");
+  if (max_scans > 0 && max_scans < log.scans.size()) log.scans.resize(max_scans);
+  const std::vector<bool> held = he::holdoutEveryK(log.scans.size(), holdout_every);
+  he::ScanToTrainingData::Config test_cfg = cfg.training;  // Hilbert-map protocol: max(1, floor(d/2)) free points
+  test_cfg.free_sample_spacing_m = 2.0;
+  const he::ScanToTrainingData to_test(test_cfg);
+  std::vector<he::LabelledPoint> test_points;
+  for (std::size_t k = 0; k < log.scans.size(); ++k) {
+    if (!held[k]) continue;
+    const auto td = to_test(log.scans[k]);
+    test_points.insert(test_points.end(), td.points.begin(), td.points.end());
+  }
+
+  nlohmann::json report;
+  report["version"] = he::versionString();
+  report["log"] = log_path;
+  report["scans"] = log.scans.size();
+  report["held_out"] = {{"every", holdout_every}, {"test_points", test_points.size()}};
+  report["config"] = {{"hinge_spacing_m", cfg.bhm.hinge_spacing_m}, {"gamma", cfg.bhm.gamma},
+                      {"kernel_radius_m", cfg.bhm.cutoffRadius()}, {"map_resolution_m", cfg.map.resolution_m},
+                      {"max_range_m", cfg.training.max_range_m}, {"no_return", no_return},
+                      {"free_sample_spacing_m", cfg.training.free_sample_spacing_m}};
+  std::vector<ModeResult> results;
+  for (const auto m : modes) {
+    results.push_back(runMode(m, log, held, test_points, cfg, images_dir));
+    report["modes"][results.back().mode] = results.back().json;
+  }
+  const auto find = [&](const std::string& name) -> const ModeResult* {
+    for (const auto& r : results) {
+      if (r.mode == name) return &r;
+    }
+    return nullptr;
+  };
+  const ModeResult* hull = find("hull");
+  const ModeResult* all = find("all");
+  if (hull != nullptr) {
+    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
+    report["hull_flatness_last100_over_first100"] =
+        quantile(slice(hull->total_ms, n - w, w), 0.5) / quantile(slice(hull->total_ms, 0, w), 0.5);
+  }
+  if (hull != nullptr && all != nullptr) {
+    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
+    report["hull_vs_all"] = {
+        {"speedup_median_last_100", quantile(slice(all->total_ms, n - w, w), 0.5) / quantile(slice(hull->total_ms, n - w, w), 0.5)},
+        {"speedup_median_run", quantile(all->total_ms, 0.5) / quantile(hull->total_ms, 0.5)},
+        {"auc_bhm_diff", hull->auc_bhm - all->auc_bhm},
+        {"auc_fused_diff", hull->auc_fused - all->auc_fused}};
+    // Fused maps side by side (both modes allocate the same blocks, so the extents agree).
+    const he::FusedMapWindow& a = hull->final_window;
+    const he::FusedMapWindow& b = all->final_window;
+    if (a.grid.width == b.grid.width && a.grid.height == b.grid.height && a.grid.origin_x_m == b.grid.origin_x_m &&
+        a.grid.origin_y_m == b.grid.origin_y_m) {
+      double max_diff = 0.0, sum_diff = 0.0;
+      std::size_t count = 0;
+      for (int r = 0; r < a.grid.height; ++r) {
+        for (int c = 0; c < a.grid.width; ++c) {
+          if (a.predicted.at<std::uint8_t>(r, c) == 0) continue;
+          const double d = std::abs(a.p_occupied.at<float>(r, c) - b.p_occupied.at<float>(r, c));
+          max_diff = std::max(max_diff, d);
+          sum_diff += d;
+          ++count;
+        }
+      }
+      report["hull_vs_all"]["fused_p_max_abs_diff"] = max_diff;
+      report["hull_vs_all"]["fused_p_mean_abs_diff"] = count ? sum_diff / static_cast<double>(count) : 0.0;
+    }
+  }
+  const std::string text = report.dump(2);
+  if (!out_path.empty()) he::writeFileAtomic(out_path, text + "\n");
+  std::cout << text << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "hilbert-realtime-bench: error: " << e.what() << std::endl;
+    return 1;
+  }
+}
