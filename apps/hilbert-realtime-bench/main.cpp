@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,30 +55,27 @@ std::vector<double> slice(const std::vector<double>& v, std::size_t first, std::
   return {v.begin() + static_cast<std::ptrdiff_t>(first), v.begin() + static_cast<std::ptrdiff_t>(last)};
 }
 
-struct ModeResult {
+// One mode's map and its per-scan measurements. All modes are stepped in lockstep, scan by scan,
+// so that on a shared machine every scan's measurements of the modes see the same load.
+struct ModeRun {
+  static he::RealTimeHilbertMap::Config withMode(he::RealTimeHilbertMap::Config cfg, he::HingeSelectionMode m) {
+    cfg.selector.mode = m;
+    return cfg;
+  }
+  ModeRun(he::HingeSelectionMode m, const he::RealTimeHilbertMap::Config& cfg)
+      : mode(he::toString(m)), rt(withMode(cfg, m)) {}
   std::string mode;
+  he::RealTimeHilbertMap rt;
+  std::vector<double> total_ms, select_ms, update_ms, repredict_ms, points_ms, cells, area, bias;
+  std::size_t cg = 0;
+  // Filled by finish():
   nlohmann::json json;
-  std::vector<double> total_ms;
   double auc_bhm = 0.0, auc_fused = 0.0;
   he::FusedMapWindow final_window;
-};
 
-ModeResult runMode(he::HingeSelectionMode mode, const he::CarmenLog& log, const std::vector<bool>& held,
-                   const std::vector<he::LabelledPoint>& test_points, const he::RealTimeHilbertMap::Config& base,
-                   const std::string& images_dir) {
-  he::RealTimeHilbertMap::Config cfg = base;
-  cfg.selector.mode = mode;
-  he::RealTimeHilbertMap rt(cfg);
-  ModeResult res;
-  res.mode = he::toString(mode);
-  std::vector<double> select_ms, update_ms, repredict_ms, points_ms, cells, area;
-  std::vector<double> bias;
-  std::size_t cg = 0;
-  he::ProgressBar bar(res.mode, log.scans.size());
-  for (std::size_t k = 0; k < log.scans.size(); ++k) {
-    if (held[k]) continue;
-    const auto st = rt.integrate(log.scans[k]);
-    res.total_ms.push_back(st.totalMs());
+  void integrate(const he::LaserScan& scan) {
+    const auto st = rt.integrate(scan);
+    total_ms.push_back(st.totalMs());
     select_ms.push_back(st.select_ms);
     update_ms.push_back(st.update_ms);
     repredict_ms.push_back(st.repredict_ms);
@@ -86,75 +84,71 @@ ModeResult runMode(he::HingeSelectionMode mode, const he::CarmenLog& log, const 
     area.push_back(st.region_area_m2);
     bias.push_back(rt.bhm().biasMean());
     cg += static_cast<std::size_t>(st.cg_iterations);
-    char extra[64];
-    std::snprintf(extra, sizeof(extra), "%.2f ms/scan", st.totalMs());
-    bar.update(k + 1, extra);
   }
-  bar.finish();
-  const std::size_t n = res.total_ms.size();
-  const std::size_t w = std::min<std::size_t>(100, n);
 
-  // Held-out accuracy: the BHM itself, and the fused map as stored (what a planner reads).
-  std::vector<double> s_bhm, s_fused;
-  std::vector<std::uint8_t> labels;
-  for (const auto& p : test_points) {
-    labels.push_back(p.occupied ? 1 : 0);
-    s_bhm.push_back(rt.bhm().predict(p.x_m, p.y_m).p_occupied);
-    s_fused.push_back(rt.map().at(p.x_m, p.y_m).p_occupied);
-  }
-  res.auc_bhm = he::rocAuc(s_bhm, labels);
-  res.auc_fused = he::rocAuc(s_fused, labels);
-
-  // Staleness of the fused map: stored p vs a fresh prediction at every predicted cell.
-  const he::GridSpec ext = rt.map().extent();
-  res.final_window = rt.map().window(ext);
-  const he::GridPrediction fresh = rt.bhm().predictGrid(ext);
-  double max_diff = 0.0, sum_diff = 0.0;
-  std::size_t known = 0;
-  for (int r = 0; r < ext.height; ++r) {
-    for (int c = 0; c < ext.width; ++c) {
-      if (res.final_window.predicted.at<std::uint8_t>(r, c) == 0) continue;
-      const double d = std::abs(res.final_window.p_occupied.at<float>(r, c) - fresh.p_occupied.at<float>(r, c));
-      max_diff = std::max(max_diff, d);
-      sum_diff += d;
-      ++known;
+  void finish(const std::vector<he::LabelledPoint>& test_points, const std::string& images_dir) {
+    const std::size_t n = total_ms.size();
+    const std::size_t w = std::min<std::size_t>(100, n);
+    // Held-out accuracy: the BHM itself, and the fused map as stored (what a planner reads).
+    std::vector<double> s_bhm, s_fused;
+    std::vector<std::uint8_t> labels;
+    for (const auto& p : test_points) {
+      labels.push_back(p.occupied ? 1 : 0);
+      s_bhm.push_back(rt.bhm().predict(p.x_m, p.y_m).p_occupied);
+      s_fused.push_back(rt.map().at(p.x_m, p.y_m).p_occupied);
     }
-  }
-  if (!images_dir.empty()) {
-    const fs::path d = fs::path(images_dir) / res.mode;
-    fs::create_directories(d);
-    rt.map().writeImages(ext, d.string());
-  }
+    auc_bhm = he::rocAuc(s_bhm, labels);
+    auc_fused = he::rocAuc(s_fused, labels);
 
-  const auto& bhm = rt.bhm();
-  res.json = {
-      {"mode", res.mode},
-      {"scans_integrated", n},
-      {"per_scan_total", {{"run", timing(res.total_ms)},
-                          {"first_100", timing(slice(res.total_ms, 0, w))},
-                          {"last_100", timing(slice(res.total_ms, n - w, w))}}},
-      {"per_scan_parts_last_100", {{"select", timing(slice(select_ms, n - w, w))},
-                                   {"update", timing(slice(update_ms, n - w, w))},
-                                   {"repredict", timing(slice(repredict_ms, n - w, w))}}},
-      {"scan_to_points", timing(points_ms)},
-      {"repredicted_cells", {{"median_run", quantile(cells, 0.5)}, {"median_last_100", quantile(slice(cells, n - w, w), 0.5)}}},
-      {"reprediction_region_m2", {{"median_run", quantile(area, 0.5)}, {"p90_run", quantile(area, 0.9)}}},
-      {"cg_iterations_per_scan", n ? static_cast<double>(cg) / static_cast<double>(n) : 0.0},
-      {"held_out_auc", {{"bhm", res.auc_bhm}, {"fused_map", res.auc_fused}}},
-      {"fused_vs_fresh_prediction",
-       {{"max_abs_p_diff", max_diff}, {"mean_abs_p_diff", known ? sum_diff / static_cast<double>(known) : 0.0},
-        {"cells_compared", known}}},
-      {"bias_mean", {{"after_scan_1", bias.empty() ? 0.0 : bias.front()},
-                     {"after_scan_100", bias.size() >= 100 ? bias[99] : std::nan("")},
-                     {"final", bias.empty() ? 0.0 : bias.back()}}},
-      {"memory_end",
-       {{"hinges_allocated", bhm.numHinges()}, {"hinges_updated", bhm.numUpdatedHinges()},
-        {"bhm_bytes", bhm.memoryBytes()}, {"cells_allocated", rt.map().numCells()},
-        {"cells_predicted", rt.map().numPredictedCells()}, {"fused_map_bytes", rt.map().memoryBytes()},
-        {"total_bytes", rt.memoryBytes()}}},
-  };
-  return res;
-}
+    // Staleness of the fused map: stored p vs a fresh prediction at every predicted cell.
+    const he::GridSpec ext = rt.map().extent();
+    final_window = rt.map().window(ext);
+    const he::GridPrediction fresh = rt.bhm().predictGrid(ext);
+    double max_diff = 0.0, sum_diff = 0.0;
+    std::size_t known = 0;
+    for (int r = 0; r < ext.height; ++r) {
+      for (int c = 0; c < ext.width; ++c) {
+        if (final_window.predicted.at<std::uint8_t>(r, c) == 0) continue;
+        const double d = std::abs(final_window.p_occupied.at<float>(r, c) - fresh.p_occupied.at<float>(r, c));
+        max_diff = std::max(max_diff, d);
+        sum_diff += d;
+        ++known;
+      }
+    }
+    if (!images_dir.empty()) {
+      const fs::path d = fs::path(images_dir) / mode;
+      fs::create_directories(d);
+      rt.map().writeImages(ext, d.string());
+    }
+    const auto& bhm = rt.bhm();
+    json = {
+        {"mode", mode},
+        {"scans_integrated", n},
+        {"per_scan_total", {{"run", timing(total_ms)},
+                            {"first_100", timing(slice(total_ms, 0, w))},
+                            {"last_100", timing(slice(total_ms, n - w, w))}}},
+        {"per_scan_parts_last_100", {{"select", timing(slice(select_ms, n - w, w))},
+                                     {"update", timing(slice(update_ms, n - w, w))},
+                                     {"repredict", timing(slice(repredict_ms, n - w, w))}}},
+        {"scan_to_points", timing(points_ms)},
+        {"repredicted_cells", {{"median_run", quantile(cells, 0.5)}, {"median_last_100", quantile(slice(cells, n - w, w), 0.5)}}},
+        {"reprediction_region_m2", {{"median_run", quantile(area, 0.5)}, {"p90_run", quantile(area, 0.9)}}},
+        {"cg_iterations_per_scan", n ? static_cast<double>(cg) / static_cast<double>(n) : 0.0},
+        {"held_out_auc", {{"bhm", auc_bhm}, {"fused_map", auc_fused}}},
+        {"fused_vs_fresh_prediction",
+         {{"max_abs_p_diff", max_diff}, {"mean_abs_p_diff", known ? sum_diff / static_cast<double>(known) : 0.0},
+          {"cells_compared", known}}},
+        {"bias_mean", {{"after_scan_1", bias.empty() ? 0.0 : bias.front()},
+                       {"after_scan_100", bias.size() >= 100 ? bias[99] : std::nan("")},
+                       {"final", bias.empty() ? 0.0 : bias.back()}}},
+        {"memory_end",
+         {{"hinges_allocated", bhm.numHinges()}, {"hinges_updated", bhm.numUpdatedHinges()},
+          {"bhm_bytes", bhm.memoryBytes()}, {"cells_allocated", rt.map().numCells()},
+          {"cells_predicted", rt.map().numPredictedCells()}, {"fused_map_bytes", rt.map().memoryBytes()},
+          {"total_bytes", rt.memoryBytes()}}},
+    };
+  }
+};
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map"};
@@ -219,19 +213,28 @@ int run(int argc, char** argv) {
                       {"kernel_radius_m", cfg.bhm.cutoffRadius()}, {"map_resolution_m", cfg.map.resolution_m},
                       {"max_range_m", cfg.training.max_range_m}, {"no_return", no_return},
                       {"free_sample_spacing_m", cfg.training.free_sample_spacing_m}};
-  std::vector<ModeResult> results;
-  for (const auto m : modes) {
-    results.push_back(runMode(m, log, held, test_points, cfg, images_dir));
-    report["modes"][results.back().mode] = results.back().json;
+  std::vector<std::unique_ptr<ModeRun>> runs;
+  for (const auto m : modes) runs.push_back(std::make_unique<ModeRun>(m, cfg));
+  {
+    he::ProgressBar bar("mapping (" + modes_arg + ")", log.scans.size());
+    for (std::size_t k = 0; k < log.scans.size(); ++k) {
+      if (held[k]) continue;
+      for (auto& r : runs) r->integrate(log.scans[k]);
+      bar.update(k + 1);
+    }
   }
-  const auto find = [&](const std::string& name) -> const ModeResult* {
-    for (const auto& r : results) {
-      if (r.mode == name) return &r;
+  for (auto& r : runs) {
+    r->finish(test_points, images_dir);
+    report["modes"][r->mode] = r->json;
+  }
+  const auto find = [&](const std::string& name) -> const ModeRun* {
+    for (const auto& r : runs) {
+      if (r->mode == name) return r.get();
     }
     return nullptr;
   };
-  const ModeResult* hull = find("hull");
-  const ModeResult* all = find("all");
+  const ModeRun* hull = find("hull");
+  const ModeRun* all = find("all");
   if (hull != nullptr) {
     const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
     report["hull_flatness_last100_over_first100"] =
