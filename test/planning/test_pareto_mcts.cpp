@@ -855,6 +855,64 @@ TEST(BadProblems, NonFiniteRewardThrowsAndTreeIsReset) {
   expectVisitInvariant(planner.tree());
 }
 
+// ---- the example of docs/planning.md -----------------------------------------------------------
+
+// A corridor of cells 0..9; entering cell x pays (x / 9, 1 - x / 9): east and west conflict.
+struct Corridor {
+  using State = int;                        // cell 0..9
+  using Action = int;                       // -1 (west) or +1 (east)
+  static constexpr int kNumObjectives = 2;  // (east-ness, west-ness) of the cells entered
+  using Reward = RewardVector<kNumObjectives>;
+
+  void actions(const State& /*s*/, std::vector<Action>& out) const {
+    out.push_back(-1);
+    out.push_back(+1);
+  }
+  bool step(const State& s, const Action& a, State& next, Reward& reward) const {
+    next = s + a;
+    if (next < 0 || next > 9) return false;  // invalid: the action is pruned
+    reward << next / 9.0, 1.0 - next / 9.0;
+    return true;
+  }
+  void rollout(const State& s, Rng& rng, int depth, Reward& value) const {
+    State x = s;
+    double weight = 1.0;
+    for (int t = 0; t < depth; ++t) {
+      const State next = x + (rng.uniformInt(2) == 0 ? -1 : 1);
+      if (next >= 0 && next <= 9) x = next;
+      value[0] += weight * x / 9.0;
+      value[1] += weight * (1.0 - x / 9.0);
+      weight *= discount();
+    }
+  }
+  double discount() const { return 0.95; }                                 // optional
+  bool sameState(const State& a, const State& b) const { return a == b; }  // optional: reuse
+};
+
+TEST(DocExample, CorridorRecedingHorizon) {
+  const Corridor problem;
+  ParetoMctsConfig config;
+  config.max_iterations = 2000;
+  config.max_duration_s = 1.0;  // whichever comes first
+  ParetoMcts<Corridor> planner(problem, config);
+  int x = 5;
+  const auto first = planner.plan(x);
+  ASSERT_TRUE(first.has_action);
+  EXPECT_EQ(first.pareto_set.size(), 2u) << "east and west are both Pareto-optimal from the middle";
+  for (int step = 0; step < 5; ++step) {
+    const auto result = planner.plan(x);
+    ASSERT_TRUE(result.has_action);
+    EXPECT_TRUE(result.reused_tree);
+    x += result.action;  // execute it; the next plan re-roots at that child
+    ASSERT_GE(x, 0);
+    ASSERT_LE(x, 9);
+  }
+  const auto at_wall = planner.plan(0);
+  if (at_wall.has_action) {
+    EXPECT_EQ(at_wall.children.size(), 1u) << "moving west of cell 0 is invalid: pruned";
+  }
+}
+
 }  // namespace
 }  // namespace planning
 }  // namespace hilbert_explorer
