@@ -17,6 +17,7 @@
 /// fixed-step marching, no skipped corners).
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
