@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "hilbert_explorer/io/carmen_log.h"
+#include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/sim/ground_truth_grid.h"
 #include "hilbert_explorer/sim/pure_pursuit.h"
@@ -49,47 +51,6 @@ std::optional<he::Pose2> parsePose(const std::string& s) {
   }
   if (v.size() < 2 || v.size() > 3) throw std::invalid_argument("");
   return he::Pose2{v[0], v[1], v.size() == 3 ? v[2] : 0.0};
-}
-
-void appendFlaser(std::string& out, const he::LaserScan& scan, double no_return_range_m, const std::string& host,
-                  double t0_s) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "FLASER %zu", scan.ranges_m.size());
-  out += buf;
-  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
-    std::snprintf(buf, sizeof buf, " %.3f", scan.isNoReturn(i) ? no_return_range_m : scan.ranges_m[i]);
-    out += buf;
-  }
-  const he::Pose2& p = scan.T_map_sensor;
-  const double t = t0_s + scan.stamp_s;
-  std::snprintf(buf, sizeof buf, " %.6f %.6f %.6f", p.x_m, p.y_m, p.theta_rad);
-  out += buf;
-  out += buf;  // odometry = the true pose
-  std::snprintf(buf, sizeof buf, " %.6f ", t);
-  out += buf;
-  out += host;
-  std::snprintf(buf, sizeof buf, " %.6f\n", t);
-  out += buf;
-}
-
-void writeAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + path + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
-  }
 }
 
 }  // namespace
@@ -130,10 +91,6 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (host.empty() || host.find_first_of(" \t\n") != std::string::npos) {
-      throw std::invalid_argument("--hostname must be one non-empty word");
-    }
-    if (!(no_return_m > 0.0) || !std::isfinite(no_return_m)) throw std::invalid_argument("--no-return-range must be > 0");
     he::MapImageOptions map_options;
     map_options.resolution_m = resolution_m;
     const he::LoadedMap map = he::loadMap(map_path, map_options);
@@ -179,15 +136,21 @@ int main(int argc, char** argv) {
     he::PurePursuit follower(waypoints, pp_config);
     if (max_time_s <= 0.0) max_time_s = 60.0 + 5.0 * follower.pathLengthM() / speed_mps;
 
-    std::string log;
-    log += "# made by hilbert-sim-log: map " + map_path + ", waypoints " + waypoints_path + "\n";
-    log += "# FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp hostname logger_timestamp; "
-           "no return = " + std::to_string(no_return_m) + " m\n";
-    appendFlaser(log, sim.scan(), no_return_m, host, t0_s);
+    he::CarmenWriteOptions log_options;
+    log_options.fov_rad = config.scanner.fov_rad;
+    log_options.no_return_range_m = no_return_m;
+    log_options.hostname = host;
+    log_options.time_offset_s = t0_s;
+    log_options.header_comments = {
+        "made by hilbert-sim-log: map " + map_path + ", waypoints " + waypoints_path,
+        "FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp hostname logger_timestamp; "
+        "no return = " + std::to_string(no_return_m) + " m"};
+    log_options.validate();
+    std::vector<he::LaserScan> scans{sim.scan()};
     double last_progress = 0.0, last_progress_time = 0.0;
     while (!follower.done()) {
       const auto r = sim.step(follower.command(sim.pose()));
-      if (r.scan) appendFlaser(log, *r.scan, no_return_m, host, t0_s);
+      if (r.scan) scans.push_back(*r.scan);
       if (follower.progressM() > last_progress + kStuckProgressM) {
         last_progress = follower.progressM();
         last_progress_time = sim.timeS();
@@ -201,7 +164,10 @@ int main(int argc, char** argv) {
         throw std::runtime_error("path not finished within --max-time " + std::to_string(max_time_s) + " s");
       }
     }
-    writeAtomic(out_path, log);
+    std::ostringstream log_text;
+    he::writeCarmenLog(log_text, scans, log_options);
+    const std::string log = log_text.str();
+    he::writeFileAtomic(out_path, log);
     nlohmann::json summary = {{"map", map_path},
                               {"waypoints", waypoints_path},
                               {"log", out_path},
@@ -213,7 +179,7 @@ int main(int argc, char** argv) {
                               {"explorable_area_m2", sim.explorableArea().explorable_area_m2},
                               {"open_world", sim.explorableArea().open_world},
                               {"log_bytes", log.size()}};
-    if (!summary_path.empty()) writeAtomic(summary_path, summary.dump(2) + "\n");
+    if (!summary_path.empty()) he::writeFileAtomic(summary_path, summary.dump(2) + "\n");
     std::cout << summary.dump() << "\n";
     if (sim.collisionCount() > 0) std::cerr << "warning: " << sim.collisionCount() << " collision(s) on the way\n";
   } catch (const std::exception& e) {

@@ -1,6 +1,6 @@
 #include "hilbert_explorer/io/carmen_log.h"
 
-#include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -109,10 +109,22 @@ CarmenLog readCarmenLog(const std::string& path, const CarmenReadOptions& option
   return readCarmenLog(in, path, options);
 }
 
-void writeCarmenLog(std::ostream& out, const std::vector<LaserScan>& scans, const CarmenReadOptions& options) {
+void CarmenWriteOptions::validate() const {
+  CarmenReadOptions r;
+  r.fov_rad = fov_rad;
+  r.no_return_range_m = no_return_range_m;
+  r.validate();
+  requireField(!hostname.empty() && hostname.find_first_of(" \t\r\n") == std::string::npos,
+               "CarmenWriteOptions::hostname", "one non-empty word", hostname);
+  requireField(std::isfinite(time_offset_s), "CarmenWriteOptions::time_offset_s", "finite", time_offset_s);
+}
+
+void writeCarmenLog(std::ostream& out, const std::vector<LaserScan>& scans, const CarmenWriteOptions& options) {
   options.validate();
   constexpr double kAngleTol = 1e-9;
-  out << std::setprecision(9);
+  for (const std::string& c : options.header_comments) out << "# " << c << '\n';
+  std::string line;
+  char buf[96];
   for (std::size_t s = 0; s < scans.size(); ++s) {
     const LaserScan& scan = scans[s];
     const std::size_t n = scan.ranges_m.size();
@@ -121,11 +133,23 @@ void writeCarmenLog(std::ostream& out, const std::vector<LaserScan>& scans, cons
       throw std::invalid_argument("writeCarmenLog: scan " + std::to_string(s) +
                                   " does not have the FLASER geometry (angle_min = -fov/2, increment = fov/n)");
     }
-    out << "FLASER " << n;
-    for (std::size_t i = 0; i < n; ++i) out << ' ' << (scan.isNoReturn(i) ? options.no_return_range_m : scan.ranges_m[i]);
+    std::snprintf(buf, sizeof buf, "FLASER %zu", n);
+    line = buf;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::snprintf(buf, sizeof buf, " %.3f", scan.isNoReturn(i) ? options.no_return_range_m : scan.ranges_m[i]);
+      line += buf;
+    }
     const Pose2& p = scan.T_map_sensor;
-    out << ' ' << p.x_m << ' ' << p.y_m << ' ' << p.theta_rad << ' ' << p.x_m << ' ' << p.y_m << ' ' << p.theta_rad
-        << ' ' << scan.stamp_s << " hilbert_explorer " << scan.stamp_s << '\n';
+    std::snprintf(buf, sizeof buf, " %.6f %.6f %.6f", p.x_m, p.y_m, p.theta_rad);
+    line += buf;
+    line += buf;  // odometry = the pose
+    const double t = options.time_offset_s + scan.stamp_s;
+    std::snprintf(buf, sizeof buf, " %.6f ", t);
+    line += buf;
+    line += options.hostname;
+    std::snprintf(buf, sizeof buf, " %.6f\n", t);
+    line += buf;
+    out << line;
   }
 }
 

@@ -40,11 +40,21 @@ CarmenLog readCarmenLog(const std::string& path, const CarmenReadOptions& option
 /// Same, from a stream; `name` is used in error messages.
 CarmenLog readCarmenLog(std::istream& in, const std::string& name, const CarmenReadOptions& options = {});
 
-/// Writes scans as FLASER lines (odometry = the pose, ipc and logger timestamps = stamp_s,
-/// hostname "hilbert_explorer"). A no-return beam is written as `no_return_range_m`. The scans
-/// must have the old-style geometry: angle_min = -fov/2 and increment = fov/n, else
-/// std::invalid_argument.
+/// How writeCarmenLog formats a log.
+struct CarmenWriteOptions {
+  double fov_rad = 3.14159265358979323846;  ///< must match the scans: angle_min = -fov/2, increment = fov/n
+  double no_return_range_m = 81.83;         ///< range written for a no-return beam
+  std::string hostname = "hilbert_explorer";  ///< one word
+  double time_offset_s = 0.0;               ///< added to each scan's stamp_s for both timestamps
+  std::vector<std::string> header_comments; ///< written first, each as "# <text>"
+  void validate() const;
+};
+
+/// Writes scans as FLASER lines: ranges in millimetres (3 decimals), pose with 6 decimals,
+/// odometry = the pose, ipc and logger timestamps = stamp_s + time_offset_s. Scans must have the
+/// old-style geometry (angle_min = -fov/2, increment = fov/n), else std::invalid_argument.
+/// Deterministic: the same scans give the same bytes.
 void writeCarmenLog(std::ostream& out, const std::vector<LaserScan>& scans,
-                    const CarmenReadOptions& options = {});
+                    const CarmenWriteOptions& options = {});
 
 }  // namespace hilbert_explorer
