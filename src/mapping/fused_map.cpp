@@ -129,8 +129,7 @@ void FusedMap::stampBlock(std::size_t b) {
   fd_step_[b] = step_;
 }
 
-template <typename F>
-void FusedMap::forRegionSegments(const ConvexRegion& region, std::size_t* new_blocks, F&& f) {
+void FusedMap::forRegionSegments(const ConvexRegion& region, std::size_t* new_blocks, const SegmentVisitor& f) {
   if (region.empty()) return;
   const double res = config_.resolution_m;
   const std::int32_t B = config_.block_size_cells;

@@ -270,6 +270,12 @@ HingeSet::HingeSet(const ConvexRegion& region, double s) {
   }
 }
 
+void HingeSet::forEach(const std::function<void(const HingeIndex&)>& f) const {
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    for (std::int32_t i = rows_[r].first; i <= rows_[r].second; ++i) f(HingeIndex{i, j_min_ + static_cast<std::int32_t>(r)});
+  }
+}
+
 // ---- HingeSelector ----------------------------------------------------------------------------------
 
 void HingeSelector::Config::validate() const {

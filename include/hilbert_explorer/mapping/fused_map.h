@@ -167,10 +167,10 @@ class FusedMap {
   static std::uint64_t blockKey(std::int32_t bx, std::int32_t by);
   std::int64_t blockOf(std::int32_t bx, std::int32_t by) const;
   std::int64_t allocateBlock(std::int32_t bx, std::int32_t by, std::size_t* new_blocks);
-  /// Calls f(block, local_index_of_first_cell, cx0, cx1, cy) for row segments of the region's cells
-  /// that lie within one block, allocating blocks.
-  template <typename F>
-  void forRegionSegments(const ConvexRegion& region, std::size_t* new_blocks, F&& f);
+  /// Calls f(block, slot_of_first_cell, cx0, cx1, cy) for each row segment of the region's cells
+  /// that lies within one block, allocating blocks.
+  using SegmentVisitor = std::function<void(std::size_t, std::size_t, std::int32_t, std::int32_t, std::int32_t)>;
+  void forRegionSegments(const ConvexRegion& region, std::size_t* new_blocks, const SegmentVisitor& f);
   void writeCell(std::size_t slot, const BhmPrediction& pr, RefreshStats* stats);
   void stampBlock(std::size_t block);
 

@@ -44,6 +44,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -118,13 +119,8 @@ class HingeSet {
   /// Number of lattice hinges in the set (allocated in the map or not).
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
-  /// Calls f(index) for every hinge, row by row.
-  template <typename F>
-  void forEach(F&& f) const {
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      for (std::int32_t i = rows_[r].first; i <= rows_[r].second; ++i) f(HingeIndex{i, j_min_ + static_cast<std::int32_t>(r)});
-    }
-  }
+  /// Calls f(index) for every hinge, row by row. O(size()).
+  void forEach(const std::function<void(const HingeIndex&)>& f) const;
 
  private:
   std::int32_t j_min_ = 0;
