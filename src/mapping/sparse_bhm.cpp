@@ -405,7 +405,10 @@ BhmPrediction SparseBhm::predict(double x, double y) const {
   double s2 = config_.use_bias ? bias_var_ : 0.0;
   double prior_s2 = config_.use_bias ? prior_var : 0.0;
   bool reached = false;
-  std::uint64_t cached_key = ~0ull;
+  // Block lookups are cached across consecutive hinges; `cache_valid` (not a sentinel key: every
+  // 64-bit value is some block's key) says whether the cache holds anything yet.
+  bool cache_valid = false;
+  std::uint64_t cached_key = 0;
   std::int64_t cached_base = -1;
   for (std::int32_t j = j0; j <= j1; ++j) {
     const double ey = std::exp(-g * (y - j * s) * (y - j * s));
@@ -416,7 +419,8 @@ BhmPrediction SparseBhm::predict(double x, double y) const {
       if (phi < cut) continue;
       const std::int32_t bi = floorDiv(i, B);
       const std::uint64_t key = blockKey(bi, bj);
-      if (key != cached_key) {
+      if (!cache_valid || key != cached_key) {
+        cache_valid = true;
         cached_key = key;
         const auto it = block_of_key_.find(key);
         cached_base = it == block_of_key_.end() ? -1 : static_cast<std::int64_t>(it->second) * block_area_;

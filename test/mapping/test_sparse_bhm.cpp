@@ -362,3 +362,37 @@ TEST_F(SparseBhmFile, ForeignAndMissingFilesAreRefused) {
   std::remove(path_.c_str());
   expectLoadFails("cannot open");
 }
+
+// Regression: the block cache in predict() once used ~0 as "empty", which is the key of block
+// (-1, -1), so the block just below and left of the origin was never read. Predictions must match
+// a brute-force sum over hingePosterior() everywhere, on both sides of the origin.
+TEST(SparseBhmOracle, PredictMatchesBruteForceSumInEveryQuadrant) {
+  he::SparseBhm::Config c;
+  c.block_size_hinges = 4;  // 1 m blocks: many block boundaries around the origin
+  he::SparseBhm map(c);
+  std::mt19937 rng(31);
+  for (int s = 0; s < 3; ++s) map.update(randomScan(rng, 300, -3.0, 3.0, -3.0, 3.0));
+  const double r2 = c.cutoffRadius() * c.cutoffRadius();
+  std::uniform_real_distribution<double> u(-3.5, 3.5);
+  for (int k = 0; k < 500; ++k) {
+    const double x = u(rng), y = u(rng);
+    double mu = map.biasMean(), s2 = map.biasVariance();
+    bool reached = false;
+    for (int j = -20; j <= 20; ++j) {
+      for (int i = -20; i <= 20; ++i) {
+        const he::Point2 h = map.hingePosition({i, j});
+        const double d2 = (x - h.x_m) * (x - h.x_m) + (y - h.y_m) * (y - h.y_m);
+        const double phi = std::exp(-c.gamma * d2);
+        if (d2 > r2 || phi < c.kernel_cutoff) continue;
+        double m = 0.0, v = c.prior_variance;
+        map.hingePosterior({i, j}, &m, &v);
+        reached = reached || v < c.prior_variance;
+        mu += phi * m;
+        s2 += phi * phi * v;
+      }
+    }
+    ASSERT_TRUE(reached);
+    const double p = 1.0 / (1.0 + std::exp(-mu / std::sqrt(1.0 + M_PI * s2 / 8.0)));
+    EXPECT_NEAR(map.predict(x, y).p_occupied, p, kOracleTol) << x << "," << y;
+  }
+}
