@@ -24,6 +24,7 @@
 #include "hilbert_explorer/mapping/evaluation.h"
 #include "hilbert_explorer/mapping/realtime_hilbert_map.h"
 #include "hilbert_explorer/mapping/sparse_bhm.h"
+#include "hilbert_explorer/stats.h"
 #include "hilbert_explorer/version.h"
 
 namespace he = hilbert_explorer;
@@ -36,17 +37,9 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 nlohmann::json timingJson(const std::vector<double>& ms) {
-  return {{"median_ms", quantile(ms, 0.5)}, {"p90_ms", quantile(ms, 0.9)}, {"count", ms.size()}};
+  return {{"median_ms", he::quantile(ms, 0.5)}, {"p90_ms", he::quantile(ms, 0.9)}, {"count", ms.size()}};
 }
 
 // Rows "x,y" (a header line and blank lines allowed) -> points. Throws naming the line.

@@ -1,6 +1,6 @@
 // hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map
 // (RealTimeHilbertMap) in hull, box and all-hinges modes over a whole CARMEN log (by default the
-// Intel Research Lab log of ../shared/data). Writes a JSON report; docs/bench_realtime_map.md holds
+// Intel Research Lab log of ../shared/data). Writes a JSON report; docs/benchmarks.md holds
 // the results and the commands. Exits 0 with "SKIPPED" when the log is absent.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -20,6 +20,7 @@
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/mapping/evaluation.h"
 #include "hilbert_explorer/mapping/realtime_hilbert_map.h"
+#include "hilbert_explorer/stats.h"
 #include "hilbert_explorer/version.h"
 
 namespace he = hilbert_explorer;
@@ -36,17 +37,9 @@ std::string defaultLogPath() {
       .string();
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 nlohmann::json timing(const std::vector<double>& ms) {
-  return {{"median_ms", quantile(ms, 0.5)}, {"p90_ms", quantile(ms, 0.9)}, {"count", ms.size()}};
+  return {{"median_ms", he::quantile(ms, 0.5)}, {"p90_ms", he::quantile(ms, 0.9)}, {"count", ms.size()}};
 }
 
 std::vector<double> slice(const std::vector<double>& v, std::size_t first, std::size_t count) {
@@ -131,8 +124,8 @@ struct ModeRun {
                                      {"update", timing(slice(update_ms, n - w, w))},
                                      {"repredict", timing(slice(repredict_ms, n - w, w))}}},
         {"scan_to_points", timing(points_ms)},
-        {"repredicted_cells", {{"median_run", quantile(cells, 0.5)}, {"median_last_100", quantile(slice(cells, n - w, w), 0.5)}}},
-        {"reprediction_region_m2", {{"median_run", quantile(area, 0.5)}, {"p90_run", quantile(area, 0.9)}}},
+        {"repredicted_cells", {{"median_run", he::quantile(cells, 0.5)}, {"median_last_100", he::quantile(slice(cells, n - w, w), 0.5)}}},
+        {"reprediction_region_m2", {{"median_run", he::quantile(area, 0.5)}, {"p90_run", he::quantile(area, 0.9)}}},
         {"cg_iterations_per_scan", n ? static_cast<double>(cg) / static_cast<double>(n) : 0.0},
         {"held_out_auc", {{"bhm", auc_bhm}, {"fused_map", auc_fused}}},
         {"fused_vs_fresh_prediction",
@@ -238,13 +231,13 @@ int run(int argc, char** argv) {
   if (hull != nullptr) {
     const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
     report["hull_flatness_last100_over_first100"] =
-        quantile(slice(hull->total_ms, n - w, w), 0.5) / quantile(slice(hull->total_ms, 0, w), 0.5);
+        he::quantile(slice(hull->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, 0, w), 0.5);
   }
   if (hull != nullptr && all != nullptr) {
     const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
     report["hull_vs_all"] = {
-        {"speedup_median_last_100", quantile(slice(all->total_ms, n - w, w), 0.5) / quantile(slice(hull->total_ms, n - w, w), 0.5)},
-        {"speedup_median_run", quantile(all->total_ms, 0.5) / quantile(hull->total_ms, 0.5)},
+        {"speedup_median_last_100", he::quantile(slice(all->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, n - w, w), 0.5)},
+        {"speedup_median_run", he::quantile(all->total_ms, 0.5) / he::quantile(hull->total_ms, 0.5)},
         {"auc_bhm_diff", hull->auc_bhm - all->auc_bhm},
         {"auc_fused_diff", hull->auc_fused - all->auc_fused}};
     // Fused maps side by side (both modes allocate the same blocks, so the extents agree).

@@ -4,7 +4,7 @@
 //    target (issue 5): <= 8.6 ms per plan and >= 100,000 iterations/s;
 //  - iterations per second on a 2-objective 50 x 50 grid world with depth-10 random rollouts
 //    (discount 0.95; also undiscounted and with the leaf-value backup).
-// Results and commands: docs/bench_planning.md.
+// Results and commands: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
 #include <fstream>

@@ -1,4 +1,4 @@
-// Simulator benchmarks (results and commands: docs/bench_sim.md).
+// Simulator benchmarks (results and commands: docs/benchmarks.md).
 //   BM_RaycastWillow*: rays per second on willow-full.pgm (0.1 m/px), 360 beams, 8 m range, from
 //     1024 seeded random poses where a 0.2 m robot fits (inside and outside the building);
 //     skipped with a message when ../shared/data is absent.

@@ -2,12 +2,13 @@
 // discrete baselines; the map agrees with the ground truth in the middle of free space and on walls.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "hilbert_explorer/mapping/baselines.h"
 #include "hilbert_explorer/mapping/evaluation.h"
 #include "hilbert_explorer/mapping/sparse_bhm.h"
-#include "synthetic_room.h"
+#include "mapping/room_world.h"
 
 namespace he = hilbert_explorer;
 
@@ -17,14 +18,26 @@ constexpr double kMinGroundTruthAgreement = 0.95;
 constexpr unsigned kSeed = 2024;
 }  // namespace
 
+// A 10 x 8 m room with a box [6, 7.5] x [2, 5]; the sensor tours an ellipse left of the box, at
+// least 0.5 m from every wall, with 360-degree scans and 2 cm range noise.
 class RoomMapping : public ::testing::Test {
  protected:
   void SetUp() override {
     std::mt19937 rng(kSeed);
-    const auto poses = room_.tour(60);
-    for (const auto& T : poses) scans_.push_back(room_.scan(T, 180, 8.0, 0.02, rng));
+    constexpr int kPoses = 60;
+    for (int k = 0; k < kPoses; ++k) {
+      const double a = 2.0 * M_PI * k / kPoses;
+      const he::Pose2 T{3.5 + 2.0 * std::cos(a), 4.0 + 2.4 * std::sin(a), a + M_PI / 2};
+      scans_.push_back(room_.scan(T, 180, 2.0 * M_PI, 8.0, 0.02, &rng));
+    }
   }
-  he::test::SyntheticRoom room_;
+  // Free space at least `margin_m` from every wall and from the box.
+  static bool clearOfWalls(double x, double y, double margin_m) {
+    const bool in_room = x > margin_m && x < 10.0 - margin_m && y > margin_m && y < 8.0 - margin_m;
+    const bool near_box = x > 6.0 - margin_m && x < 7.5 + margin_m && y > 2.0 - margin_m && y < 5.0 + margin_m;
+    return in_room && !near_box;
+  }
+  he::rt_test::RoomWorld room_{10.0, 8.0, {{6.0, 2.0, 7.5, 5.0}}};
   std::vector<he::LaserScan> scans_;
 };
 
@@ -75,7 +88,7 @@ TEST_F(RoomMapping, AgreesWithGroundTruthAwayFromBoundaries) {
   // Free cells well inside the room (> 0.4 m from any wall) and points on the walls seen by the tour.
   for (double x = 0.5; x < 5.5; x += 0.2) {
     for (double y = 0.5; y < 7.5; y += 0.2) {
-      if (room_.occupied(x, y, 0.4)) continue;
+      if (!clearOfWalls(x, y, 0.4)) continue;
       agree += bhm.predict(x, y).p_occupied < 0.5;
       ++total;
     }

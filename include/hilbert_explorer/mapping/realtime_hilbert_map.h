@@ -23,7 +23,7 @@
 /// bias weight (SparseBhm::Config::use_bias), which shifts the logit of every data-informed cell
 /// a little each scan: hull mode keeps the value of the last time a cell was re-predicted. Its
 /// posterior variance shrinks like 1 / (points seen), so the drift is tiny (measured on the Intel
-/// log in docs/bench_realtime_map.md); with use_bias = false the fused map is exact everywhere.
+/// log in docs/benchmarks.md); with use_bias = false the fused map is exact everywhere.
 ///
 /// ## Frames and units
 /// Map frame, metres; times in milliseconds (std::chrono::steady_clock).
