@@ -7,5 +7,6 @@ source "$(dirname "$0")/common.sh"
 "$HE_ROOT/scripts/install_deps.sh"
 he_build "$HE_ROOT/build" -DCMAKE_BUILD_TYPE=Release -DHE_BUILD_TESTS=OFF -DHE_BUILD_BENCHMARKS=OFF
 mkdir -p "$HE_ROOT/out"
-"$HE_ROOT/build/apps/hilbert-map" --carmen "$HE_ROOT/data/logs/office_sim.log" --out "$HE_ROOT/out/demo" --holdout-every 10
+"$HE_ROOT/build/apps/hilbert-map" --carmen "$HE_ROOT/data/logs/office_sim.log" --max-range 8 \
+  --out "$HE_ROOT/out/demo" --holdout-every 10 --baselines
 echo "demo: pictures and summary.json in out/demo/"

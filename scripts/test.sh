@@ -9,7 +9,7 @@ source "$(dirname "$0")/common.sh"
 jobs=$(nproc)
 
 echo "== [1/3] Release build + tests"
-he_build "$HE_ROOT/build" -DCMAKE_BUILD_TYPE=Release -DHE_WERROR=ON
+he_build "$HE_ROOT/build" -DCMAKE_BUILD_TYPE=Release -DHE_WERROR=ON -DHE_BUILD_TESTS=ON -DHE_BUILD_BENCHMARKS=ON -DHE_BUILD_APPS=ON
 ctest --test-dir "$HE_ROOT/build" --output-on-failure -j "$jobs"
 
 echo "== [2/3] ASan + UBSan build + tests"

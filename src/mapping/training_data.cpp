@@ -44,7 +44,10 @@ std::vector<UsableBeam> ScanToTrainingData::usableBeams(const LaserScan& scan, T
       ++c.dropped_below_min;
       continue;
     }
-    const double length_m = no_return ? config_.max_range_m : r;
+    // Nothing was seen up to the sensor's own range either: free space ends there.
+    const double free_length_m =
+        scan.range_max_m > 0.0 ? std::min(config_.max_range_m, scan.range_max_m) : config_.max_range_m;
+    const double length_m = no_return ? free_length_m : r;
     const double angle = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
     beams.push_back({{T.x_m, T.y_m},
                      {T.x_m + length_m * std::cos(angle), T.y_m + length_m * std::sin(angle)},

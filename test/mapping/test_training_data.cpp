@@ -97,3 +97,17 @@ TEST(ScanToTrainingData, ConfigAndScanErrorsNameTheProblem) {
   s.no_return = {0};
   EXPECT_THROW(he::ScanToTrainingData()(s), std::invalid_argument);
 }
+
+TEST(ScanToTrainingData, NoReturnFreeSpaceStopsAtTheSensorsOwnRange) {
+  he::ScanToTrainingData::Config c;
+  c.max_range_m = 30.0;
+  c.free_sample_spacing_m = 1.0;
+  auto s = scanOf({8.0}, 8.0);  // an 8 m sensor that saw nothing
+  s.no_return = {1};
+  const auto td = he::ScanToTrainingData(c)(s);
+  ASSERT_EQ(td.points.size(), 8u);
+  for (const auto& p : td.points) {
+    EXPECT_FALSE(p.occupied);
+    EXPECT_LE(std::hypot(p.x_m - 1.0, p.y_m - 2.0), 8.0 + kPosTol);
+  }
+}

@@ -46,8 +46,10 @@ struct TrainingData {
 
 /// Scan -> labelled points. Beams with NaN, inf, negative or below-minimum ranges are dropped and
 /// counted, never trained on. A beam that returned nothing (flagged, or range >= max_range_m) gives
-/// free points up to `max_range_m` when `free_space_from_no_return`, else it is dropped (the Intel
-/// benchmark protocol drops beams beyond 40 m).
+/// free points up to min(`max_range_m`, the scan's `range_max_m` when > 0) when
+/// `free_space_from_no_return`, else it is dropped (the Intel benchmark protocol drops beams beyond
+/// 40 m). A CARMEN log does not record the sensor's range (its no-return value, 81.83 m, is not
+/// one), so set `max_range_m` to the real sensor range when mapping such a log.
 ///
 /// Cost: O(beams + points).
 class ScanToTrainingData {
