@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
 
 namespace he = hilbert_explorer;
@@ -196,13 +197,7 @@ void writeTour(const std::string& path, const std::vector<he::Point2>& tour) {
   std::ostringstream os;
   os << "# office tour for hilbert-sim-log (x,y in metres, map frame); made by hilbert-make-maps\nx,y\n";
   for (const auto& p : tour) os << p.x_m << "," << p.y_m << "\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << os.str();
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
-  }
-  std::filesystem::rename(tmp, path);
+  he::writeFileAtomic(path, os.str());
 }
 
 }  // namespace

@@ -342,10 +342,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "hilbert-map: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return hilbert_explorer::guardedMain("hilbert-map", [&] { return run(argc, argv); });
 }

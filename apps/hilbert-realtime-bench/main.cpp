@@ -269,10 +269,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "hilbert-realtime-bench: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return hilbert_explorer::guardedMain("hilbert-realtime-bench", [&] { return run(argc, argv); });
 }

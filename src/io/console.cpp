@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <iostream>
 #include <stdexcept>
 
 namespace hilbert_explorer {
@@ -48,6 +50,15 @@ void writeFileAtomic(const std::string& path, const std::string& contents) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot write '" + path + "' (rename failed)");
+  }
+}
+
+int guardedMain(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << std::endl;
+    return 1;
   }
 }
 

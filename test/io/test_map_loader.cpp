@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "test_support.h"
 #include "hilbert_explorer/io/map_loader.h"
 
 namespace fs = std::filesystem;
@@ -49,15 +50,7 @@ cv::Mat greyRow(const std::vector<int>& values) {
 
 std::string sharedMaps() { return std::string(HE_SHARED_DATA_DIR) + "/maps"; }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using hilbert_explorer::test::errorOf;
 
 }  // namespace
 

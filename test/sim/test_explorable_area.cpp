@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "test_support.h"
 #include "hilbert_explorer/sim/coverage.h"
 
 using namespace hilbert_explorer;
@@ -35,15 +36,7 @@ GroundTruthGrid world(const GridGeometry& g, F&& solid) {
   return GroundTruthGrid(g, mask);
 }
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using hilbert_explorer::test::errorOf;
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 namespace hilbert_explorer {
@@ -33,5 +34,10 @@ class ProgressBar {
 /// Writes `contents` to `path` atomically: to `path.tmp`, then renamed over `path`. Throws
 /// std::runtime_error naming the file on failure (and leaves no temporary behind).
 void writeFileAtomic(const std::string& path, const std::string& contents);
+
+/// Runs a command-line program's body and turns any exception into the house error format: one
+/// line "<program>: error: <what>" on stderr and exit code 1. Returns the body's exit code
+/// otherwise. Usage: `int main(int argc, char** argv) { return guardedMain("x", [&] { return run(argc, argv); }); }`
+int guardedMain(const char* program, const std::function<int()>& body);
 
 }  // namespace hilbert_explorer
