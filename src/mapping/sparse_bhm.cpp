@@ -198,10 +198,16 @@ SparseBhm::UpdateStats SparseBhm::update(const std::vector<LabelledPoint>& point
 SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& points,
                                              const std::function<bool(const HingeIndex&)>* is_selected,
                                              bool all_hinges) {
+  const double limit = maxAbsCoordinateM();
   for (std::size_t n = 0; n < points.size(); ++n) {
     if (!std::isfinite(points[n].x_m) || !std::isfinite(points[n].y_m)) {
       throw std::invalid_argument("SparseBhm::update: training point " + std::to_string(n) +
                                   " has a non-finite coordinate");
+    }
+    if (std::abs(points[n].x_m) > limit || std::abs(points[n].y_m) > limit) {
+      throw std::invalid_argument("SparseBhm::update: training point " + std::to_string(n) + " (" +
+                                  std::to_string(points[n].x_m) + ", " + std::to_string(points[n].y_m) +
+                                  ") is beyond the lattice's reach of +-" + std::to_string(limit) + " m");
     }
   }
   UpdateStats stats;
@@ -392,7 +398,16 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
   return stats;
 }
 
+double SparseBhm::maxAbsCoordinateM() const {
+  // Lattice indices (and block arithmetic on them) must fit in int32 with room to spare.
+  return config_.hinge_spacing_m * static_cast<double>(1 << 29);
+}
+
 BhmPrediction SparseBhm::predict(double x, double y) const {
+  if (!(std::abs(x) <= maxAbsCoordinateM()) || !(std::abs(y) <= maxAbsCoordinateM())) {
+    throw std::invalid_argument("SparseBhm::predict: point (" + std::to_string(x) + ", " + std::to_string(y) +
+                                ") is non-finite or beyond the lattice's reach");
+  }
   const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
   const double prior_var = config_.prior_variance;
   const std::int32_t B = config_.block_size_hinges;

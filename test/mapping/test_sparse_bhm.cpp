@@ -281,8 +281,13 @@ TEST(SparseBhmInput, NonFiniteTrainingPointIsRefusedAndChangesNothing) {
   he::SparseBhm map;
   std::vector<he::LabelledPoint> pts = {{1.0, 1.0, true}, {std::nan(""), 0.0, false}};
   EXPECT_THROW(map.update(pts), std::invalid_argument);
+  pts[1] = {1e300, 0.0, false};  // would overflow the lattice index
+  EXPECT_THROW(map.update(pts), std::invalid_argument);
   EXPECT_EQ(map.numHinges(), 0u);
   EXPECT_EQ(map.predict(1.0, 1.0).p_occupied, 0.5);
+  EXPECT_THROW(map.predict(std::nan(""), 0.0), std::invalid_argument);
+  EXPECT_THROW(map.predict(0.0, -1e300), std::invalid_argument);
+  EXPECT_NO_THROW(map.predict(1e7, -1e7));
 }
 
 class SparseBhmFile : public ::testing::Test {

@@ -120,7 +120,8 @@ class SparseBhm {
   explicit SparseBhm(const Config& config);
 
   /// Integrates one scan's labelled points (sequential Bayesian update, see the file comment).
-  /// Throws std::invalid_argument on a non-finite coordinate (nothing is changed then).
+  /// Throws std::invalid_argument on a non-finite coordinate or one beyond maxAbsCoordinateM()
+  /// (nothing is changed then).
   UpdateStats update(const std::vector<LabelledPoint>& points);
 
   /// As update(points), but only the hinges for which `is_selected(index)` holds are solved for;
@@ -135,8 +136,11 @@ class SparseBhm {
   /// grows with the map: O(numHinges() * cg_iterations)).
   UpdateStats updateAllHinges(const std::vector<LabelledPoint>& points);
 
-  /// Prediction at one point. O((2 r_c / spacing + 1)^2).
+  /// Prediction at one point. O((2 r_c / spacing + 1)^2). Throws std::invalid_argument for a
+  /// non-finite point or one beyond maxAbsCoordinateM().
   BhmPrediction predict(double x_m, double y_m) const;
+  /// The lattice covers |x|, |y| <= hinge_spacing_m * 2^29 (134,000 km at 0.25 m).
+  double maxAbsCoordinateM() const;
   /// Predictions at many points (same order).
   std::vector<BhmPrediction> predict(const std::vector<Point2>& points) const;
   /// Predictions at the centres of a grid's cells.
