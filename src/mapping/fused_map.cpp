@@ -193,7 +193,22 @@ FusedMap::RefreshStats FusedMap::refresh(const ConvexRegion& region, const CellP
 }
 
 FusedMap::RefreshStats FusedMap::refresh(const ConvexRegion& region, const SparseBhm& bhm) {
-  return refresh(region, [&bhm](double x, double y) { return bhm.predict(x, y); });
+  // Same cells and values as refresh(region, predict), row segment by row segment through
+  // SparseBhm::predictRow (bit-identical to predict at the same centres, about twice as fast).
+  ++step_;
+  RefreshStats stats;
+  const GridSpec cells{0.0, 0.0, config_.resolution_m, 0, 0};  // cell (cx, cy) = column cx, row cy
+  std::vector<BhmPrediction> row(static_cast<std::size_t>(config_.block_size_cells));
+  forRegionSegments(region, &stats.new_blocks,
+                    [&](std::size_t b, std::size_t first, std::int32_t cx0, std::int32_t cx1, std::int32_t cy) {
+                      stampBlock(b);
+                      bhm.predictRow(cells, cy, cx0, cx1 + 1, row.data());
+                      for (std::int32_t cx = cx0; cx <= cx1; ++cx) {
+                        writeCell(first + static_cast<std::size_t>(cx - cx0), row[static_cast<std::size_t>(cx - cx0)],
+                                  &stats);
+                      }
+                    });
+  return stats;
 }
 
 FusedMap::RefreshStats FusedMap::refreshAll(const CellPredictor& predictor) {
@@ -217,7 +232,25 @@ FusedMap::RefreshStats FusedMap::refreshAll(const CellPredictor& predictor) {
 }
 
 FusedMap::RefreshStats FusedMap::refreshAll(const SparseBhm& bhm) {
-  return refreshAll([&bhm](double x, double y) { return bhm.predict(x, y); });
+  // As refreshAll(predict), one block row at a time through SparseBhm::predictRow.
+  ++step_;
+  RefreshStats stats;
+  const std::int32_t B = config_.block_size_cells;
+  const GridSpec cells{0.0, 0.0, config_.resolution_m, 0, 0};
+  std::vector<BhmPrediction> row(static_cast<std::size_t>(B));
+  for (std::size_t b = 0; b < block_keys_.size(); ++b) {
+    stampBlock(b);
+    const auto bx = static_cast<std::int32_t>(block_keys_[b] >> 32);
+    const auto by = static_cast<std::int32_t>(block_keys_[b] & 0xffffffffu);
+    for (std::int32_t ly = 0; ly < B; ++ly) {
+      bhm.predictRow(cells, by * B + ly, bx * B, bx * B + B, row.data());
+      const std::size_t first = b * static_cast<std::size_t>(block_area_) + static_cast<std::size_t>(ly * B);
+      for (std::int32_t lx = 0; lx < B; ++lx) {
+        writeCell(first + static_cast<std::size_t>(lx), row[static_cast<std::size_t>(lx)], &stats);
+      }
+    }
+  }
+  return stats;
 }
 
 FusedCell FusedMap::at(double x, double y) const {

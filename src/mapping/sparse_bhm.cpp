@@ -403,49 +403,36 @@ double SparseBhm::maxAbsCoordinateM() const {
   return config_.hinge_spacing_m * static_cast<double>(1 << 29);
 }
 
-BhmPrediction SparseBhm::predict(double x, double y) const {
+void SparseBhm::requireInReach(const char* who, double x, double y) const {
   if (!(std::abs(x) <= maxAbsCoordinateM()) || !(std::abs(y) <= maxAbsCoordinateM())) {
-    throw std::invalid_argument("SparseBhm::predict: point (" + std::to_string(x) + ", " + std::to_string(y) +
-                                ") is non-finite or beyond the lattice's reach");
+    throw std::invalid_argument(std::string("SparseBhm::") + who + ": point (" + std::to_string(x) + ", " +
+                                std::to_string(y) + ") is non-finite or beyond the lattice's reach");
   }
-  const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
-  const double prior_var = config_.prior_variance;
+}
+
+template <class BaseOf>
+BhmPrediction SparseBhm::kernelSum(const double* ex, std::int32_t i0, std::int32_t i1, const double* ey,
+                                   std::int32_t j0, std::int32_t j1, BaseOf&& base_of) const {
+  const double cut = config_.kernel_cutoff, prior_var = config_.prior_variance;
   const std::int32_t B = config_.block_size_hinges;
-  std::int32_t i0, i1, j0, j1;
-  latticeRange(x, cutoff_radius_m_, s, &i0, &i1);
-  latticeRange(y, cutoff_radius_m_, s, &j0, &j1);
-  std::array<double, kMaxNeighbourhoodSide> ex{};
-  for (std::int32_t i = i0; i <= i1; ++i) ex[i - i0] = std::exp(-g * (x - i * s) * (x - i * s));
   double mu_a = config_.use_bias ? bias_mean_ : 0.0;
   double s2 = config_.use_bias ? bias_var_ : 0.0;
   double prior_s2 = config_.use_bias ? prior_var : 0.0;
   bool reached = false;
-  // Block lookups are cached across consecutive hinges; `cache_valid` (not a sentinel key: every
-  // 64-bit value is some block's key) says whether the cache holds anything yet.
-  bool cache_valid = false;
-  std::uint64_t cached_key = 0;
-  std::int64_t cached_base = -1;
   for (std::int32_t j = j0; j <= j1; ++j) {
-    const double ey = std::exp(-g * (y - j * s) * (y - j * s));
-    if (ey < cut) continue;
+    if (ey[j - j0] < cut) continue;
     const std::int32_t bj = floorDiv(j, B);
     for (std::int32_t i = i0; i <= i1; ++i) {
-      const double phi = ex[i - i0] * ey;
+      const double phi = ex[i - i0] * ey[j - j0];
       if (phi < cut) continue;
       const std::int32_t bi = floorDiv(i, B);
-      const std::uint64_t key = blockKey(bi, bj);
-      if (!cache_valid || key != cached_key) {
-        cache_valid = true;
-        cached_key = key;
-        const auto it = block_of_key_.find(key);
-        cached_base = it == block_of_key_.end() ? -1 : static_cast<std::int64_t>(it->second) * block_area_;
-      }
+      const std::int64_t base = base_of(bi, bj);
       prior_s2 += phi * phi * prior_var;
-      if (cached_base < 0) {
+      if (base < 0) {
         s2 += phi * phi * prior_var;
         continue;
       }
-      const std::int64_t slot = cached_base + (i - bi * B) + (j - bj * B) * B;
+      const std::int64_t slot = base + (i - bi * B) + (j - bj * B) * B;
       const double v = vars_[slot];
       reached = reached || v < prior_var;
       mu_a += phi * means_[slot];
@@ -454,6 +441,72 @@ BhmPrediction SparseBhm::predict(double x, double y) const {
   }
   if (!reached) return {0.5, prior_s2};
   return {sigmoid(mu_a / std::sqrt(1.0 + kPi * s2 / 8.0)), s2};
+}
+
+BhmPrediction SparseBhm::predict(double x, double y) const {
+  requireInReach("predict", x, y);
+  const double s = config_.hinge_spacing_m, g = config_.gamma;
+  std::int32_t i0, i1, j0, j1;
+  latticeRange(x, cutoff_radius_m_, s, &i0, &i1);
+  latticeRange(y, cutoff_radius_m_, s, &j0, &j1);
+  std::array<double, kMaxNeighbourhoodSide> ex{}, ey{};
+  for (std::int32_t i = i0; i <= i1; ++i) ex[i - i0] = std::exp(-g * (x - i * s) * (x - i * s));
+  for (std::int32_t j = j0; j <= j1; ++j) ey[j - j0] = std::exp(-g * (y - j * s) * (y - j * s));
+  // Block lookups are cached across consecutive hinges; `cache_valid` (not a sentinel key: every
+  // 64-bit value is some block's key) says whether the cache holds anything yet.
+  bool cache_valid = false;
+  std::uint64_t cached_key = 0;
+  std::int64_t cached_base = -1;
+  return kernelSum(ex.data(), i0, i1, ey.data(), j0, j1, [&](std::int32_t bi, std::int32_t bj) {
+    const std::uint64_t key = blockKey(bi, bj);
+    if (!cache_valid || key != cached_key) {
+      cache_valid = true;
+      cached_key = key;
+      const auto it = block_of_key_.find(key);
+      cached_base = it == block_of_key_.end() ? -1 : static_cast<std::int64_t>(it->second) * block_area_;
+    }
+    return cached_base;
+  });
+}
+
+void SparseBhm::predictRow(const GridSpec& grid, int row, int col_begin, int col_end, BhmPrediction* out) const {
+  if (col_end <= col_begin) return;
+  requirePositive("GridSpec::resolution_m", grid.resolution_m);
+  const double y = grid.cellCentreY(row);
+  const double x_first = grid.cellCentreX(col_begin), x_last = grid.cellCentreX(col_end - 1);
+  requireInReach("predictRow", x_first, y);
+  requireInReach("predictRow", x_last, y);
+  const double s = config_.hinge_spacing_m, g = config_.gamma;
+  const std::int32_t B = config_.block_size_hinges;
+  // The row's hinge rows and their kernel factors, once for all cells.
+  std::int32_t j0, j1, i_lo, i_unused, i_unused2, i_hi;
+  latticeRange(y, cutoff_radius_m_, s, &j0, &j1);
+  latticeRange(x_first, cutoff_radius_m_, s, &i_lo, &i_unused);
+  latticeRange(x_last, cutoff_radius_m_, s, &i_unused2, &i_hi);
+  std::array<double, kMaxNeighbourhoodSide> ex{}, ey{};
+  for (std::int32_t j = j0; j <= j1; ++j) ey[j - j0] = std::exp(-g * (y - j * s) * (y - j * s));
+  // Slot bases of every block the row's kernels can reach: a small table instead of hash lookups.
+  const std::int32_t bi0 = floorDiv(i_lo, B), bi1 = floorDiv(i_hi, B);
+  const std::int32_t bj0 = floorDiv(j0, B), bj1 = floorDiv(j1, B);
+  const std::int32_t nbi = bi1 - bi0 + 1;
+  std::vector<std::int64_t> bases(static_cast<std::size_t>(nbi) * static_cast<std::size_t>(bj1 - bj0 + 1));
+  for (std::int32_t bj = bj0; bj <= bj1; ++bj) {
+    for (std::int32_t bi = bi0; bi <= bi1; ++bi) {
+      const auto it = block_of_key_.find(blockKey(bi, bj));
+      bases[static_cast<std::size_t>((bj - bj0) * nbi + (bi - bi0))] =
+          it == block_of_key_.end() ? -1 : static_cast<std::int64_t>(it->second) * block_area_;
+    }
+  }
+  const auto base_of = [&](std::int32_t bi, std::int32_t bj) {
+    return bases[static_cast<std::size_t>((bj - bj0) * nbi + (bi - bi0))];
+  };
+  for (int col = col_begin; col < col_end; ++col) {
+    const double x = grid.cellCentreX(col);
+    std::int32_t i0, i1;
+    latticeRange(x, cutoff_radius_m_, s, &i0, &i1);
+    for (std::int32_t i = i0; i <= i1; ++i) ex[i - i0] = std::exp(-g * (x - i * s) * (x - i * s));
+    out[col - col_begin] = kernelSum(ex.data(), i0, i1, ey.data(), j0, j1, base_of);
+  }
 }
 
 std::vector<BhmPrediction> SparseBhm::predict(const std::vector<Point2>& points) const {
@@ -466,14 +519,14 @@ GridPrediction SparseBhm::predictGrid(const GridSpec& grid) const {
   requireField(grid.width >= 0 && grid.height >= 0, "GridSpec::width/height", ">= 0", grid.width);
   requirePositive("GridSpec::resolution_m", grid.resolution_m);
   GridPrediction out{cv::Mat(grid.height, grid.width, CV_32F), cv::Mat(grid.height, grid.width, CV_32F)};
+  std::vector<BhmPrediction> row_out(static_cast<std::size_t>(grid.width));
   for (int r = 0; r < grid.height; ++r) {
+    predictRow(grid, r, 0, grid.width, row_out.data());
     float* p = out.p_occupied.ptr<float>(r);
     float* v = out.variance.ptr<float>(r);
-    const double y = grid.cellCentreY(r);
     for (int c = 0; c < grid.width; ++c) {
-      const BhmPrediction pr = predict(grid.cellCentreX(c), y);
-      p[c] = static_cast<float>(pr.p_occupied);
-      v[c] = static_cast<float>(pr.variance);
+      p[c] = static_cast<float>(row_out[static_cast<std::size_t>(c)].p_occupied);
+      v[c] = static_cast<float>(row_out[static_cast<std::size_t>(c)].variance);
     }
   }
   return out;

@@ -136,6 +136,24 @@ void BM_IntelBhmPredictPoints(benchmark::State& state) {
 }
 BENCHMARK(BM_IntelBhmPredictPoints);
 
+// The same through predictGrid (row by row with predictRow): 0.05 m cells over the whole building.
+void BM_IntelBhmPredictGrid(benchmark::State& state) {
+  if (!intel().ok) {
+    state.SkipWithError("shared data absent: ../shared/data/logs/intel.gfs.log (present in CI)");
+    return;
+  }
+  static const he::SparseBhm map = [] {
+    he::SparseBhm m;
+    for (const auto& p : intel().points) m.update(p);
+    return m;
+  }();
+  const he::GridGeometry& g = intel().bounds;
+  const he::GridSpec grid{g.origin_x_m, g.origin_y_m, 0.05, g.size_x, g.size_y};
+  for (auto _ : state) benchmark::DoNotOptimize(map.predictGrid(grid));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * grid.width * grid.height);
+}
+BENCHMARK(BM_IntelBhmPredictGrid)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -401,3 +401,28 @@ TEST(SparseBhmOracle, PredictMatchesBruteForceSumInEveryQuadrant) {
     EXPECT_NEAR(map.predict(x, y).p_occupied, p, kOracleTol) << x << "," << y;
   }
 }
+
+TEST(SparseBhmOracle, PredictRowAndGridAreBitIdenticalToPointPredictions) {
+  he::SparseBhm::Config cfg;
+  cfg.block_size_hinges = 4;
+  he::SparseBhm map(cfg);
+  std::mt19937 rng(41);
+  for (int s = 0; s < 3; ++s) map.update(randomScan(rng, 300, -3.0, 3.0, -3.0, 3.0));
+  he::GridSpec grid{-4.03, -3.97, 0.07, 117, 113};
+  const he::GridPrediction g = map.predictGrid(grid);
+  std::vector<he::BhmPrediction> row(40);
+  for (int r = 0; r < grid.height; ++r) {
+    for (int c = 0; c < grid.width; ++c) {
+      const auto p = map.predict(grid.cellCentreX(c), grid.cellCentreY(r));
+      ASSERT_EQ(g.p_occupied.at<float>(r, c), static_cast<float>(p.p_occupied));
+      ASSERT_EQ(g.variance.at<float>(r, c), static_cast<float>(p.variance));
+    }
+    map.predictRow(grid, r, 30, 70, row.data());  // a segment, as the fused map asks for
+    for (int c = 30; c < 70; ++c) {
+      const auto p = map.predict(grid.cellCentreX(c), grid.cellCentreY(r));
+      ASSERT_EQ(row[static_cast<std::size_t>(c - 30)].p_occupied, p.p_occupied);
+      ASSERT_EQ(row[static_cast<std::size_t>(c - 30)].variance, p.variance);
+    }
+  }
+  EXPECT_THROW(map.predictRow({0.0, 1e300, 0.1, 10, 10}, 0, 0, 10, row.data()), std::invalid_argument);
+}

@@ -143,7 +143,12 @@ class SparseBhm {
   double maxAbsCoordinateM() const;
   /// Predictions at many points (same order).
   std::vector<BhmPrediction> predict(const std::vector<Point2>& points) const;
-  /// Predictions at the centres of a grid's cells.
+  /// Predictions at the centres of cells [col_begin, col_end) of one row of `grid`, into
+  /// out[0 .. col_end - col_begin). Bit-identical to predict() at grid.cellCentreX/Y, about twice
+  /// as fast: the row's kernel factors and block lookups are shared by its cells. Like every const
+  /// method, safe to call from several threads at once. Throws like predict() for a row out of reach.
+  void predictRow(const GridSpec& grid, int row, int col_begin, int col_end, BhmPrediction* out) const;
+  /// Predictions at the centres of a grid's cells (row by row with predictRow).
   GridPrediction predictGrid(const GridSpec& grid) const;
 
   /// Posterior of one hinge (the prior for a hinge no data reached). Returns false and leaves the
@@ -184,6 +189,10 @@ class SparseBhm {
   /// Slot of a hinge in means_/vars_, allocating its block if `allocate`; -1 if absent.
   std::int64_t slotOf(const HingeIndex& h, bool allocate);
   std::int64_t findSlot(const HingeIndex& h) const;
+  void requireInReach(const char* who, double x_m, double y_m) const;
+  template <class BaseOf>
+  BhmPrediction kernelSum(const double* ex, std::int32_t i0, std::int32_t i1, const double* ey, std::int32_t j0,
+                          std::int32_t j1, BaseOf&& base_of) const;
   UpdateStats updateImpl(const std::vector<LabelledPoint>& points,
                          const std::function<bool(const HingeIndex&)>* is_selected, bool all_hinges);
 
