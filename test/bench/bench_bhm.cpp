@@ -107,17 +107,23 @@ void BM_IntelLogOddsGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_IntelLogOddsGrid)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// The BHM of the 819 training scans (built once, on first use).
+const he::SparseBhm& intelMap() {
+  static const he::SparseBhm map = [] {
+    he::SparseBhm m;
+    for (const auto& p : intel().points) m.update(p);
+    return m;
+  }();
+  return map;
+}
+
 // Prediction throughput (probability and variance) at random points of the mapped building.
 void BM_IntelBhmPredictPoints(benchmark::State& state) {
   if (!intel().ok) {
     state.SkipWithError("shared data absent: ../shared/data/logs/intel.gfs.log (present in CI)");
     return;
   }
-  static const he::SparseBhm map = [] {
-    he::SparseBhm m;
-    for (const auto& p : intel().points) m.update(p);
-    return m;
-  }();
+  const he::SparseBhm& map = intelMap();
   const he::GridGeometry& g = intel().bounds;
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> ux(g.origin_x_m, g.origin_x_m + g.widthM()),
@@ -142,11 +148,7 @@ void BM_IntelBhmPredictGrid(benchmark::State& state) {
     state.SkipWithError("shared data absent: ../shared/data/logs/intel.gfs.log (present in CI)");
     return;
   }
-  static const he::SparseBhm map = [] {
-    he::SparseBhm m;
-    for (const auto& p : intel().points) m.update(p);
-    return m;
-  }();
+  const he::SparseBhm& map = intelMap();
   const he::GridGeometry& g = intel().bounds;
   const he::GridSpec grid{g.origin_x_m, g.origin_y_m, 0.05, g.size_x, g.size_y};
   for (auto _ : state) benchmark::DoNotOptimize(map.predictGrid(grid));

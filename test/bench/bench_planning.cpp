@@ -48,6 +48,24 @@ const CaveProblem* cave(std::string& error) {
   return problem.get();
 }
 
+/// One plan from `start` per benchmark iteration (after one warm-up plan that sizes the pool);
+/// reports iterations per second and the last tree's size and depth.
+template <class Problem>
+void planRepeatedly(benchmark::State& state, ParetoMcts<Problem>& planner, const typename Problem::State& start) {
+  typename ParetoMcts<Problem>::Result result;
+  planner.plan(start, result);  // warm the pool
+  std::uint64_t iterations = 0;
+  for (auto _ : state) {
+    planner.plan(start, result);
+    iterations += result.iterations;
+    benchmark::DoNotOptimize(result.action);
+  }
+  state.counters["iterations_per_s"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+  state.counters["tree_nodes"] = static_cast<double>(result.tree_nodes);
+  state.counters["tree_depth"] = result.tree_depth;
+}
+
 enum class CaveSettings { kPublic, kDefaults, kPublicWithReturnBackup };
 
 ParetoMctsConfig caveConfig(CaveSettings settings) {
@@ -72,18 +90,7 @@ void BM_CaveDemoPlan(benchmark::State& state, CaveSettings settings) {
     return;
   }
   ParetoMcts<CaveProblem> planner(*problem, caveConfig(settings));
-  ParetoMcts<CaveProblem>::Result result;
-  planner.plan(CaveProblem::demoStart(), result);  // warm the pool
-  std::uint64_t iterations = 0;
-  for (auto _ : state) {
-    planner.plan(CaveProblem::demoStart(), result);
-    iterations += result.iterations;
-    benchmark::DoNotOptimize(result.action);
-  }
-  state.counters["iterations_per_s"] =
-      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
-  state.counters["tree_nodes"] = static_cast<double>(result.tree_nodes);
-  state.counters["tree_depth"] = result.tree_depth;
+  planRepeatedly(state, planner, CaveProblem::demoStart());
 }
 BENCHMARK_CAPTURE(BM_CaveDemoPlan, public_settings, CaveSettings::kPublic)
     ->Unit(benchmark::kMillisecond);
@@ -149,19 +156,7 @@ void runGridWorld(benchmark::State& state, double discount, Backup backup) {
   config.reuse_tree = false;
   config.backup = backup;
   ParetoMcts<Grid> planner(grid, config);
-  typename ParetoMcts<Grid>::Result result;
-  const typename Grid::State start{25, 25};
-  planner.plan(start, result);  // warm the pool
-  std::uint64_t iterations = 0;
-  for (auto _ : state) {
-    planner.plan(start, result);
-    iterations += result.iterations;
-    benchmark::DoNotOptimize(result.action);
-  }
-  state.counters["iterations_per_s"] =
-      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
-  state.counters["tree_nodes"] = static_cast<double>(result.tree_nodes);
-  state.counters["tree_depth"] = result.tree_depth;
+  planRepeatedly(state, planner, typename Grid::State{25, 25});
 }
 void BM_GridWorld(benchmark::State& state, double discount, Backup backup) {
   runGridWorld<GridWorld>(state, discount, backup);

@@ -464,6 +464,8 @@ class ParetoMcts {
   bool rootIsBlocked() const;
   bool poolFull() const;
   void fillStats(std::int32_t n, ActionStats& out) const;
+  /// Node i's transition reward and mean return (sums / visits), sized D.
+  void fillRewardAndMean(std::size_t i, Reward& reward, Reward& mean) const;
   void fillResult(Result& out);
   void checkFinite(const Reward& r, const char* what) const;
 

@@ -602,16 +602,22 @@ std::int32_t ParetoMcts<P>::finalChild(std::int32_t n) {
 template <class P>
 void ParetoMcts<P>::fillStats(std::int32_t n, ActionStats& out) const {
   const auto i = static_cast<std::size_t>(n);
-  const auto d = static_cast<std::size_t>(d_);
   out.action = pool_.in_actions[i];
   out.state = pool_.states[i];
   out.visits = pool_.nodes[i].visits;
-  const double inv_visits = out.visits > 0 ? 1.0 / static_cast<double>(out.visits) : 0.0;
-  out.reward.resize(d_);
-  out.mean.resize(d_);
+  fillRewardAndMean(i, out.reward, out.mean);
+}
+
+template <class P>
+void ParetoMcts<P>::fillRewardAndMean(std::size_t i, Reward& reward, Reward& mean) const {
+  const auto d = static_cast<std::size_t>(d_);
+  const std::uint64_t visits = pool_.nodes[i].visits;
+  const double inv_visits = visits > 0 ? 1.0 / static_cast<double>(visits) : 0.0;
+  reward.resize(d_);
+  mean.resize(d_);
   for (std::size_t k = 0; k < d; ++k) {
-    out.reward[static_cast<Eigen::Index>(k)] = pool_.rewards[i * d + k];
-    out.mean[static_cast<Eigen::Index>(k)] = pool_.sums[i * d + k] * inv_visits;
+    reward[static_cast<Eigen::Index>(k)] = pool_.rewards[i * d + k];
+    mean[static_cast<Eigen::Index>(k)] = pool_.sums[i * d + k] * inv_visits;
   }
 }
 
@@ -669,7 +675,6 @@ void ParetoMcts<P>::fillResult(Result& out) {
 template <class P>
 void ParetoMcts<P>::tree(std::vector<TreeNode>& out) const {
   out.clear();
-  const auto d = static_cast<std::size_t>(d_);
   // Pruned nodes are childless, so the live nodes keep parents before children.
   std::vector<std::int32_t> index(pool_.nodes.size(), -1);
   for (std::size_t i = 0; i < pool_.nodes.size(); ++i) {
@@ -687,13 +692,7 @@ void ParetoMcts<P>::tree(std::vector<TreeNode>& out) const {
     t.num_actions = node.actions_ready ? static_cast<int>(node.num_actions) : -1;
     t.untried_actions =
         node.actions_ready ? static_cast<int>(node.num_actions - node.num_tried) : 0;
-    const double inv_visits = node.visits > 0 ? 1.0 / static_cast<double>(node.visits) : 0.0;
-    t.reward.resize(d_);
-    t.mean.resize(d_);
-    for (std::size_t k = 0; k < d; ++k) {
-      t.reward[static_cast<Eigen::Index>(k)] = pool_.rewards[i * d + k];
-      t.mean[static_cast<Eigen::Index>(k)] = pool_.sums[i * d + k] * inv_visits;
-    }
+    fillRewardAndMean(i, t.reward, t.mean);
   }
 }
 
