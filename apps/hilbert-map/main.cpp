@@ -296,11 +296,9 @@ int run(int argc, char** argv) {
   const double predict_ms = msSince(t0);
   summary["prediction"] = {{"cells", static_cast<long long>(gs.width) * gs.height}, {"ms", predict_ms},
                            {"points_per_second", 1e3 * gs.width * gs.height / std::max(predict_ms, 1e-9)}};
-  double vmax = 0.0;
-  cv::minMaxLoc(pred.variance, nullptr, &vmax);
   he::writeImage((fs::path(out_dir) / "occupancy.png").string(), he::renderOccupancy(pred.p_occupied));
   he::writeImage((fs::path(out_dir) / "variance.png").string(),
-                 he::renderScalar(pred.variance, 0.0, std::max(vmax, 1e-6), "variance"));
+                 he::renderVariance(pred.variance));
   // Entropy of the same prediction; frontier dynamics |P_t - P_t-1| of the last mapped scan, from
   // the fused real-time map (a loaded map has no last step).
   cv::Mat entropy(pred.p_occupied.size(), CV_32F);

@@ -1,5 +1,6 @@
 #include "hilbert_explorer/io/map_image.h"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -66,6 +67,20 @@ cv::Mat renderScalar(const cv::Mat& values, double vmin, double vmax, const std:
   for (int i = 0; i < 256; ++i) ramp.at<unsigned char>(i, 0) = static_cast<unsigned char>(i);
   cv::applyColorMap(ramp, scale, cv::COLORMAP_VIRIDIS);
   return withLegend(bgr, scale, title, formatValue(vmin), formatValue(vmax));
+}
+
+cv::Mat renderVariance(const cv::Mat& variance) {
+  requireFloat(variance, "renderVariance");
+  constexpr double kFloor = 1e-6;  // variances are > 0; keep log10 finite
+  cv::Mat clamped, logv;
+  cv::max(variance, kFloor, clamped);
+  cv::log(clamped, logv);
+  logv *= 1.0 / std::log(10.0);
+  double lo = 0.0, hi = 0.0;
+  cv::minMaxLoc(logv, &lo, &hi);
+  lo = std::floor(lo);
+  hi = std::max(std::ceil(hi), lo + 1.0);
+  return renderScalar(logv, lo, hi, "log10 variance");
 }
 
 void writeImage(const std::string& path, const cv::Mat& image) {

@@ -352,10 +352,8 @@ void FusedMap::writeImages(const GridSpec& grid, const std::string& dir) const {
   if (grid.width <= 0 || grid.height <= 0) throw std::invalid_argument("FusedMap::writeImages: empty window");
   const FusedMapWindow w = window(grid);
   const std::filesystem::path d(dir);
-  double vmax = 0.0;
-  cv::minMaxLoc(w.variance, nullptr, &vmax);
   writeImage((d / "occupancy.png").string(), renderOccupancy(w.p_occupied));
-  writeImage((d / "variance.png").string(), renderScalar(w.variance, 0.0, std::max(vmax, 1e-6), "variance"));
+  writeImage((d / "variance.png").string(), renderVariance(w.variance));
   writeImage((d / "entropy.png").string(), renderEntropyImage(w.entropy));
   writeImage((d / "frontier_dynamics.png").string(), renderFrontierDynamicsImage(w.frontier_dynamics));
 }

@@ -18,6 +18,10 @@ cv::Mat renderOccupancy(const cv::Mat& p_occupied, const std::string& title = "p
 /// legend showing vmin and vmax. Input CV_32F; output CV_8UC3.
 cv::Mat renderScalar(const cv::Mat& values, double vmin, double vmax, const std::string& title);
 
+/// Predictive variance on a log10 scale (the explored part spans decades below the prior), between
+/// the whole decades that bracket its finite values (at least 1e-6), titled "log10 variance".
+cv::Mat renderVariance(const cv::Mat& variance);
+
 /// Writes an image atomically (temporary file renamed into place); the format follows the
 /// extension. Throws std::runtime_error naming the file on failure.
 void writeImage(const std::string& path, const cv::Mat& image);
