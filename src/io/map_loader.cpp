@@ -116,7 +116,14 @@ LoadedMap mapFromImage(const cv::Mat& image_in, const MapImageOptions& options, 
   if (image_in.depth() == CV_8U) {
     image = image_in;
   } else if (image_in.depth() == CV_16U) {
-    image_in.convertTo(image, CV_8U, 1.0 / 257.0);
+    // map_server (SDL_image / libpng strip_16) keeps the high byte: truncate, do not round.
+    image.create(image_in.rows, image_in.cols, CV_MAKETYPE(CV_8U, image_in.channels()));
+    const int row_values = image_in.cols * image_in.channels();
+    for (int r = 0; r < image_in.rows; ++r) {
+      const auto* in = image_in.ptr<std::uint16_t>(r);
+      auto* out = image.ptr<std::uint8_t>(r);
+      for (int k = 0; k < row_values; ++k) out[k] = static_cast<std::uint8_t>(in[k] >> 8);
+    }
   } else {
     throw std::runtime_error("map image '" + name + "' has an unsupported pixel depth (need 8 or 16 bits)");
   }
@@ -174,8 +181,10 @@ LoadedMap mapFromImage(const cv::Mat& image_in, const MapImageOptions& options, 
       } else if (options.mode == MapMode::kTrinary || alpha < 1) {
         value = kMapUnknown;
       } else {
-        const double ratio = (occ - options.free_thresh) / (options.occupied_thresh - options.free_thresh);
-        value = static_cast<std::int8_t>(1.0 + 98.0 * ratio);
+        // Here free_thresh <= occ <= occupied_thresh; equal thresholds leave only occ == both (ratio 1).
+        const double span = options.occupied_thresh - options.free_thresh;
+        const double ratio = span > 0.0 ? (occ - options.free_thresh) / span : 1.0;
+        value = static_cast<std::int8_t>(1.0 + 98.0 * std::clamp(ratio, 0.0, 1.0));
       }
       map.data[idx] = value;
     }

@@ -108,6 +108,7 @@ std::optional<double> GroundTruthGrid::castRay(const Point2& origin_map, double 
 }
 
 bool GroundTruthGrid::diskCollides(const Point2& centre_map, double radius_m) const {
+  checkRadius(radius_m, "GroundTruthGrid::diskCollides");
   const Point2 c = mapToGrid(centre_map);
   const double res = geometry_.resolution_m;
   const double x0 = geometry_.origin_x_m, y0 = geometry_.origin_y_m;

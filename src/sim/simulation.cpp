@@ -1,5 +1,6 @@
 #include "hilbert_explorer/sim/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -48,7 +49,11 @@ Pose2 Simulation::sensorPose() const {
 
 LaserScan Simulation::scan() {
   ++scans_;
-  return scanner_.scan(*world_, sensorPose(), timeS(), &coverage_);
+  // An explicit scan takes the current time's slot, so step() does not scan that slot again.
+  const double t = timeS();
+  next_scan_slot_ = std::max(next_scan_slot_,
+                             static_cast<std::size_t>(std::floor(t * config_.scan_rate_hz + kTimeEpsS)) + 1);
+  return scanner_.scan(*world_, sensorPose(), t, &coverage_);
 }
 
 Simulation::StepResult Simulation::step(const VelocityCommand& cmd) {
@@ -56,10 +61,7 @@ Simulation::StepResult Simulation::step(const VelocityCommand& cmd) {
   out.motion = robot_.step(cmd, config_.dt_s);
   ++steps_;
   const double t = timeS();
-  if (t * config_.scan_rate_hz + kTimeEpsS >= static_cast<double>(next_scan_slot_)) {
-    out.scan = scan();
-    next_scan_slot_ = static_cast<std::size_t>(std::floor(t * config_.scan_rate_hz + kTimeEpsS)) + 1;
-  }
+  if (t * config_.scan_rate_hz + kTimeEpsS >= static_cast<double>(next_scan_slot_)) out.scan = scan();
   return out;
 }
 

@@ -10,6 +10,8 @@ namespace hilbert_explorer {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Collision samples per step beyond which a step is refused (a dt far too large for the map).
+constexpr double kMaxChecksPerStep = 1e7;
 // Below this |x| sinc(x) = sin(x)/x is evaluated by its series (relative error < 1e-17).
 constexpr double kSincSeriesBelow = 1e-4;
 
@@ -100,13 +102,28 @@ UnicycleRobot::StepResult UnicycleRobot::step(const VelocityCommand& cmd, double
 
   double s_free = 1.0;  // fraction of the step that is collision-free
   if (world_ && path > 0.0) {
-    const int n = std::max(1, static_cast<int>(std::ceil(path / check_step_m_)));
+    // Only part of a long step needs checking: an arc repeats after one full circle, and a straight
+    // drive longer than the map's diagonal must have hit its border (a wall for the robot).
+    const GridGeometry& g = world_->geometry();
+    const double extent_m = std::hypot(g.widthM(), g.heightM()) + 2.0 * config_.radius_m + check_step_m_;
+    const double circle_m = w != 0.0 ? std::abs(v) * 2.0 * kPi / std::abs(w) : extent_m;
+    const double check_m = std::min(path, std::min(circle_m, extent_m));
+    const double n_d = std::max(1.0, std::ceil(check_m / check_step_m_));
+    if (n_d > kMaxChecksPerStep) {
+      throw std::invalid_argument("UnicycleRobot::step: dt_s " + std::to_string(dt_s) +
+                                  " sweeps too far to check for collisions (" + std::to_string(check_m) +
+                                  " m); use smaller steps");
+    }
+    const auto n = static_cast<int>(n_d);
+    const double fraction = check_m / path;  // of the step covered by the checks
     for (int k = 1; k <= n; ++k) {
-      const double s = static_cast<double>(k) / n;
+      const double s = fraction * static_cast<double>(k) / n;
       if (!collides(integrate(pose_, v, w, s * dt_s))) continue;
-      double lo = static_cast<double>(k - 1) / n, hi = s;  // lo free, hi colliding
-      while ((hi - lo) * path > config_.contact_tolerance_m) {
+      double lo = fraction * static_cast<double>(k - 1) / n, hi = s;  // lo free, hi colliding
+      // Bisect to the contact tolerance, or until lo and hi are adjacent doubles.
+      for (int it = 0; it < 200 && (hi - lo) * path > config_.contact_tolerance_m; ++it) {
         const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
         if (collides(integrate(pose_, v, w, mid * dt_s))) {
           hi = mid;
         } else {

@@ -134,6 +134,23 @@ TEST(MapLoader, SixteenBitImagesAreScaled) {
   const LoadedMap m = mapFromImage(img, MapImageOptions());
   EXPECT_EQ(m.data[0], kMapFree);
   EXPECT_EQ(m.data[1], kMapOccupied);
+  // Like map_server (libpng strip_16), the high byte is kept (truncation, not rounding).
+  cv::Mat edge(1, 2, CV_16UC1);
+  edge.at<std::uint16_t>(0, 0) = 0xCE00;  // 206: free (p = 0.192 < 0.196)
+  edge.at<std::uint16_t>(0, 1) = 0xCDFF;  // 205: unknown (rounding would make it 206: free)
+  const LoadedMap e = mapFromImage(edge, MapImageOptions());
+  EXPECT_EQ(e.data[0], kMapFree);
+  EXPECT_EQ(e.data[1], kMapUnknown);
+}
+
+TEST(MapLoader, ScaleModeWithEqualThresholdsIsDefined) {
+  MapImageOptions o;
+  o.mode = MapMode::kScale;
+  o.occupied_thresh = o.free_thresh = 155.0 / 255.0;
+  const LoadedMap m = mapFromImage(greyRow({100, 0, 255}), o);  // p = 155/255 exactly at both thresholds
+  EXPECT_EQ(m.data[0], 99);
+  EXPECT_EQ(m.data[1], kMapOccupied);
+  EXPECT_EQ(m.data[2], kMapFree);
 }
 
 TEST(MapLoader, YellowMarkerBecomesFreeAndGivesTheStart) {

@@ -59,6 +59,23 @@ TEST(Simulation, ScansAtTheConfiguredRate) {
   EXPECT_EQ(sim.scanCount(), stamps.size());
 }
 
+TEST(Simulation, AnExplicitScanUsesUpItsSlot) {
+  // Found in review: a scan() at t = 0 followed by step() scanned slot 0 again at t = dt.
+  Simulation::Config c;
+  c.dt_s = 0.05;
+  c.scan_rate_hz = 1.0;
+  Simulation sim(room(), {1.0, 1.0, 0.0}, c);
+  sim.scan();
+  std::vector<double> stamps;
+  for (int k = 0; k < 40; ++k) {
+    const auto r = sim.step({0.1, 0.0});
+    if (r.scan) stamps.push_back(r.scan->stamp_s);
+  }
+  ASSERT_EQ(stamps.size(), 2u);  // t = 1 s and t = 2 s (step 40); not t = 0.05 s
+  EXPECT_NEAR(stamps[0], 1.0, kTimeTol);
+  EXPECT_NEAR(stamps[1], 2.0, kTimeTol);
+}
+
 TEST(Simulation, CoverageGrowsAndPathLengthAddsUp) {
   Simulation::Config c;
   c.scanner.num_beams = 180;

@@ -129,6 +129,35 @@ TEST(UnicycleRobot, NeverPassesThroughAThinWall) {
   EXPECT_LT(arc.pose().x_m, 5.0 - 0.2 + 1e-12);
 }
 
+TEST(UnicycleRobot, AStepOfAnyLengthNeverTunnels) {
+  // Steps so long that a per-sample cast to int would overflow (found in review: the robot ended
+  // in the next room): the check covers the map's diagonal, so the wall still stops it.
+  for (const double dt : {1e3, 4e8, 1e300}) {
+    UnicycleRobot r(wallWorld(5.0, 0.05), {2.0, 2.0, 0.0});
+    const auto s = r.step({1.0, 0.0}, dt);
+    EXPECT_TRUE(s.blocked) << dt;
+    EXPECT_LT(r.pose().x_m, 5.0 - 0.2 + 1e-9) << dt;
+  }
+  // A long step on a circle that fits in free space: one full circle is checked, the pose is the
+  // exact arc end, and it takes no time.
+  UnicycleRobot circle(wallWorld(100.0), {2.0, 2.0, 0.0});
+  const double dt = 1e6 * 2.0 * kPi + 0.5 * kPi;  // a million turns and a quarter
+  const auto s = circle.step({0.5, 1.0}, dt);      // radius 0.5 m
+  EXPECT_FALSE(s.blocked);
+  const Pose2 exact = UnicycleRobot::integrate({2.0, 2.0, 0.0}, 0.5, 1.0, dt);
+  EXPECT_NEAR(circle.pose().x_m, exact.x_m, kPoseTol);
+  EXPECT_NEAR(circle.pose().y_m, exact.y_m, kPoseTol);
+}
+
+TEST(UnicycleRobot, TinyContactToleranceStillTerminates) {
+  UnicycleRobot::Config c;
+  c.contact_tolerance_m = 1e-18;  // below double resolution at these coordinates
+  UnicycleRobot r(wallWorld(5.0), {2.513, 2.0, 0.0}, c);
+  const auto s = r.step({1.0, 0.0}, 5.0);
+  EXPECT_TRUE(s.blocked);
+  EXPECT_NEAR(r.pose().x_m, 4.8, 1e-9);
+}
+
 TEST(UnicycleRobot, TheMapBorderIsAWallForTheRobot) {
   UnicycleRobot r(wallWorld(100.0), {1.0, 2.0, kPi});
   r.step({1.0, 0.0}, 5.0);

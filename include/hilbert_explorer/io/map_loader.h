@@ -5,7 +5,7 @@
 ///
 /// Pixel semantics (map_server `image_loader.cpp`, reproduced bit for bit):
 /// - the image is read with OpenCV (`IMREAD_UNCHANGED`: PNG, PGM/PPM, JPEG, BMP, TIFF, ...; grey,
-///   colour, with or without alpha; 16-bit images are scaled to 8 bits, palettes are expanded);
+///   colour, with or without alpha; 16-bit images keep their high byte, as map_server's libpng does, palettes are expanded);
 /// - per pixel, `avg` = mean of the channels: in `trinary` mode ALL channels including alpha are
 ///   averaged (map_server's documented quirk), in `scale` mode alpha is left out;
 /// - `negate`: avg = 255 - avg;  then p = (255 - avg) / 255;

@@ -69,7 +69,7 @@ class GroundTruthGrid {
 
   /// Whether a disk of `radius_m` centred at `centre_map` overlaps a solid cell (exact
   /// disk-square test; touching is not overlapping) or is not entirely inside the map rectangle.
-  /// O((2 radius / resolution + 2)^2).
+  /// O((2 radius / resolution + 2)^2). Throws std::invalid_argument unless radius_m is finite and > 0.
   bool diskCollides(const Point2& centre_map, double radius_m) const;
 
   /// Cell offsets (dx, dy) whose square a disk of `radius_m` centred at a cell centre overlaps:

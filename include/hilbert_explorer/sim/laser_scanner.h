@@ -13,7 +13,8 @@
 /// grid's squares), plus N(0, range_noise_stddev_m), clamped to [range_min_m, range_max_m]. A beam
 /// that hits nothing within range_max_m, whose noisy range reaches range_max_m, or that drops out
 /// (probability dropout_probability) is a no-return: reported at range_max_m and flagged in
-/// LaserScan::no_return. A sensor inside a solid cell measures range_min_m on every beam.
+/// LaserScan::no_return. A sensor inside a solid cell hits at range 0 on every beam: range_min_m
+/// plus the noise (clamped to range_min_m from below).
 ///
 /// Randomness: a std::mt19937_64 (bit-exact on every platform) seeded with Config::seed, with the
 /// uniform and normal draws implemented here (Box-Muller), so a seed gives the same scans

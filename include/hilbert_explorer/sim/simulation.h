@@ -7,7 +7,8 @@
 /// taken at the end of a step when the time has reached the next scan time (0, 1/rate, 2/rate, ...
 /// within kTimeEpsS), from the pose at that time, stamped with that time; so the first step scans,
 /// and with dt > 1/rate there is one scan per step (missed slots are skipped). `scan()` takes one
-/// now, outside the schedule.
+/// now and uses up the current time's slot (a scan at t = 0 means the first step does not scan
+/// again at t = dt).
 ///
 /// Every scan the simulation takes marks the cells its beams crossed in the coverage tracker.
 ///
@@ -54,7 +55,7 @@ class Simulation {
 
   /// Advances one dt under `cmd` (clamped to the robot's limits).
   StepResult step(const VelocityCommand& cmd);
-  /// A scan from the current pose at the current time (updates coverage).
+  /// A scan from the current pose at the current time (updates coverage; uses up this time's slot).
   LaserScan scan();
 
   const Pose2& pose() const { return robot_.pose(); }
