@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -44,8 +45,15 @@ struct GridGeometry {
 
   /// Column / row containing a coordinate (may be outside [0, size)). Cell boundaries belong to the
   /// cell above/right of them (floor).
-  int cellX(double x_m) const { return static_cast<int>(std::floor((x_m - origin_x_m) / resolution_m)); }
-  int cellY(double y_m) const { return static_cast<int>(std::floor((y_m - origin_y_m) / resolution_m)); }
+  /// Far outside the int range the index saturates (never undefined behaviour; such cells are
+  /// outside every grid), NaN gives INT_MIN.
+  int cellX(double x_m) const { return saturatedIndex(std::floor((x_m - origin_x_m) / resolution_m)); }
+  int cellY(double y_m) const { return saturatedIndex(std::floor((y_m - origin_y_m) / resolution_m)); }
+  static int saturatedIndex(double v) {
+    if (!(v >= static_cast<double>(std::numeric_limits<int>::min()))) return std::numeric_limits<int>::min();
+    if (v > static_cast<double>(std::numeric_limits<int>::max())) return std::numeric_limits<int>::max();
+    return static_cast<int>(v);
+  }
 
   /// Whether (ix, iy) is a cell of the grid.
   bool contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < size_x && iy < size_y; }
@@ -89,8 +97,8 @@ struct GridGeometry {
 /// Returns true if the walk ran to the end of the segment (or the grid), false if the visitor
 /// stopped it.
 ///
-/// Throws std::invalid_argument on an invalid geometry (see GridGeometry::validate) or a non-finite
-/// end point.
+/// Throws std::invalid_argument on an invalid geometry (see GridGeometry::validate), a non-finite
+/// end point, or a segment whose length overflows a double (end points ~1e308 apart).
 ///
 /// Complexity: O(number of visited cells) <= |dx|/res + |dy|/res + 2; no allocation.
 template <class Visitor>

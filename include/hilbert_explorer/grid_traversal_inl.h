@@ -64,7 +64,7 @@ bool traverseGrid(const GridGeometry& grid, const Point2& start, const Point2& e
   const double res = grid.resolution_m;
   const double dx = end.x_m - start.x_m;
   const double dy = end.y_m - start.y_m;
-  const double length = std::sqrt(dx * dx + dy * dy);
+  const double length = std::hypot(dx, dy);  // no overflow of the squares
   if (!std::isfinite(length)) throw std::invalid_argument("traverseGrid: segment length overflows");
 
   if (length == 0.0) {

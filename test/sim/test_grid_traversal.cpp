@@ -184,3 +184,24 @@ TEST(GridTraversal, BadInputThrows) {
   EXPECT_THROW(walk(g, {std::nan(""), 0}, {1, 1}), std::invalid_argument);
   EXPECT_THROW(walk(g, {0, 0}, {HUGE_VAL, 1}), std::invalid_argument);
 }
+
+TEST(GridTraversal, HugeFiniteInputsAreDefinedBehaviour) {
+  // Found in review: a zero-length segment at 1e301 cast a huge double to int (UB).
+  GridGeometry g;
+  g.resolution_m = 0.1;
+  g.size_x = g.size_y = 10;
+  int visits = 0;
+  EXPECT_TRUE(traverseGrid(g, {1e301, -1e301}, {1e301, -1e301}, [&](int, int, double, double) { ++visits; }));
+  EXPECT_EQ(visits, 0);
+  EXPECT_EQ(g.cellX(1e301), std::numeric_limits<int>::max());
+  EXPECT_EQ(g.cellY(-1e301), std::numeric_limits<int>::min());
+  // A long segment still walks the grid it crosses ...
+  EXPECT_TRUE(traverseGrid(g, {-1e12, 0.55}, {1e12, 0.55}, [&](int, int iy, double, double) {
+    EXPECT_EQ(iy, 5);
+    ++visits;
+  }));
+  EXPECT_EQ(visits, 10);
+  // ... and one whose squared length would overflow is no error (hypot); at 1e200 m double
+  // precision cannot resolve 0.1 m cells along it, so only the absence of a throw is asserted.
+  EXPECT_NO_THROW(traverseGrid(g, {-1e200, 0.55}, {1e200, 0.55}, [&](int, int, double, double) {}));
+}
