@@ -30,7 +30,7 @@ struct Point2 {
 /// frame. `ranges_m` may hold NaN, inf, negative or out-of-range values (real sensors do); consumers
 /// drop them. A beam with no return is reported at `range_max_m` and, when the producer knows it,
 /// flagged in `no_return` (same length as `ranges_m`, or empty when unknown: then a range
-/// `>= range_max_m` means no return).
+/// `>= range_max_m` means no return; with `range_max_m <= 0`, "not set", no beam is a no-return).
 struct LaserScan {
   Pose2 T_map_sensor;
   double angle_min_rad = 0.0;
@@ -41,10 +41,10 @@ struct LaserScan {
   std::vector<std::uint8_t> no_return;  ///< 1 = beam saw nothing within range_max_m
   double stamp_s = 0.0;
 
-  /// Whether beam i returned nothing (flag if present, else range >= range_max_m).
+  /// Whether beam i returned nothing (flag if present, else range >= range_max_m when that is set).
   bool isNoReturn(std::size_t i) const {
     if (!no_return.empty()) return no_return[i] != 0;
-    return ranges_m[i] >= range_max_m;
+    return range_max_m > 0.0 && ranges_m[i] >= range_max_m;
   }
 };
 

@@ -211,14 +211,27 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
     }
   }
   UpdateStats stats;
-  ++scans_;
-  if (points.empty()) return stats;
+  if (points.empty()) {
+    ++scans_;
+    return stats;
+  }
+  // The scratch index must be reset on every exit, also when the selection predicate or an
+  // allocation throws half-way: stale entries would alias hinges in later updates.
+  struct ScratchReset {
+    std::vector<std::int32_t>& local_of_slot;
+    std::vector<std::int64_t>& active;
+    ~ScratchReset() {
+      for (const std::int64_t slot : active) local_of_slot[static_cast<std::size_t>(slot)] = -1;
+      active.clear();
+    }
+  };
 
   // 1. Sparse feature rows over the active (selected) hinges; unselected hinges become a fixed
   //    offset (mean and variance of their part of the logit).
   const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
   const std::size_t N = points.size();
   active_slots_.clear();
+  const ScratchReset reset_scratch{local_of_slot_, active_slots_};
   row_ptr_.assign(1, 0);
   col_.clear();
   val_.clear();
@@ -385,16 +398,16 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
     s_post_.swap(s_new_);
   }
 
-  // 6. Write the posterior back; reset the scratch index.
+  // 6. Write the posterior back (the scratch index is reset by reset_scratch).
   for (std::size_t k = 0; k < K; ++k) {
     means_[active_slots_[k]] = mu_[k];
     vars_[active_slots_[k]] = s_post_[k];
-    local_of_slot_[active_slots_[k]] = -1;
   }
   if (bias) {
     bias_mean_ = mu_[K];
     bias_var_ = s_post_[K];
   }
+  ++scans_;
   return stats;
 }
 

@@ -13,7 +13,11 @@ void ScanToTrainingData::Config::validate() const {
   requirePositive("ScanToTrainingData::Config::max_range_m", max_range_m);
   requireField(max_range_m > min_range_m, "ScanToTrainingData::Config::max_range_m", "> min_range_m",
                max_range_m);
-  requirePositive("ScanToTrainingData::Config::free_sample_spacing_m", free_sample_spacing_m);
+  // At least 1 mm: far below any kernel width, and it keeps the points per beam countable.
+  requireField(std::isfinite(free_sample_spacing_m) && free_sample_spacing_m >= 1e-3,
+               "ScanToTrainingData::Config::free_sample_spacing_m", "finite and >= 0.001", free_sample_spacing_m);
+  requireField(max_range_m / free_sample_spacing_m <= 1e7, "ScanToTrainingData::Config::free_sample_spacing_m",
+               "at least max_range_m / 1e7 (at most 1e7 free points per beam)", free_sample_spacing_m);
 }
 
 ScanToTrainingData::ScanToTrainingData(const Config& config) : config_(config) { config_.validate(); }

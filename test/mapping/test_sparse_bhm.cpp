@@ -426,3 +426,27 @@ TEST(SparseBhmOracle, PredictRowAndGridAreBitIdenticalToPointPredictions) {
   }
   EXPECT_THROW(map.predictRow({0.0, 1e300, 0.1, 10, 10}, 0, 0, 10, row.data()), std::invalid_argument);
 }
+
+// Found in review: a selection predicate that threw left stale scratch indices behind, and a
+// later ordinary update then aliased hinges into the wrong unknowns.
+TEST(SparseBhmInput, ThrowingSelectionLeavesTheMapUsable) {
+  he::SparseBhm a, b;
+  std::mt19937 rng(51);
+  const auto first = randomScan(rng, 100, 0.0, 2.0, 0.0, 2.0);
+  const auto second = randomScan(rng, 100, 0.0, 2.0, 0.0, 2.0);
+  a.update(first);
+  b.update(first);
+  int calls = 0;
+  EXPECT_THROW(a.update(second,
+                        [&](const he::HingeIndex&) -> bool {
+                          if (++calls > 20) throw std::runtime_error("selector failed");
+                          return true;
+                        }),
+               std::runtime_error);
+  EXPECT_EQ(a.scansIntegrated(), 1u);  // the failed update does not count
+  a.update(second);
+  b.update(second);
+  for (double x = -0.5; x < 2.5; x += 0.1) {
+    EXPECT_EQ(a.predict(x, 1.0).p_occupied, b.predict(x, 1.0).p_occupied) << x;
+  }
+}

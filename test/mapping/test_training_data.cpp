@@ -111,3 +111,18 @@ TEST(ScanToTrainingData, NoReturnFreeSpaceStopsAtTheSensorsOwnRange) {
     EXPECT_LE(std::hypot(p.x_m - 1.0, p.y_m - 2.0), 8.0 + kPosTol);
   }
 }
+
+TEST(ScanToTrainingData, AScanWithoutRangeMaxKeepsItsHits) {
+  // Found in review: range_max_m = 0 (the LaserScan default) made every beam a no-return.
+  he::LaserScan s = scanOf({10.0}, 0.0);
+  const auto td = he::ScanToTrainingData()(s);
+  ASSERT_FALSE(td.points.empty());
+  EXPECT_TRUE(td.points[0].occupied);
+  for (const auto& p : td.points) EXPECT_LE(std::hypot(p.x_m - 1.0, p.y_m - 2.0), 10.0 + kPosTol);
+}
+
+TEST(ScanToTrainingData, FreeSpacingHasASaneMinimum) {
+  he::ScanToTrainingData::Config c;
+  c.free_sample_spacing_m = 1e-12;  // would ask for 1e13 points per beam
+  EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
+}

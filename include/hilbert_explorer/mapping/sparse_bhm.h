@@ -35,7 +35,7 @@
 /// mu_a = phi^T mu, s_a^2 = phi^T S phi (the latent predictive variance, reported as `variance`),
 /// p(occupied) = sigmoid(mu_a / sqrt(1 + pi s_a^2 / 8)) (probit approximation). A point whose
 /// kernel neighbourhood holds no hinge any data has reached returns the prior predictive exactly:
-/// p = 0.5 and s_a^2 = prior_variance * (1 + sum phi^2), whatever the learnt bias.
+/// p = 0.5 and s_a^2 = prior_variance * (sum phi^2, + 1 with the bias), whatever the learnt bias.
 /// Cost per point: O((2 r_c / hinge_spacing_m + 1)^2).
 ///
 /// Frames and units: the map frame, metres; gamma in 1/m^2.
@@ -127,6 +127,8 @@ class SparseBhm {
   /// As update(points), but only the hinges for which `is_selected(index)` holds are solved for;
   /// the kernels of the others still contribute to the points' logits with their current posterior
   /// as a fixed offset, and their posterior is left bit-identical. Used by the hinge selectors.
+  /// If `is_selected` throws, the exception propagates and the posterior is unchanged (blocks
+  /// allocated on the way stay, at the prior).
   UpdateStats update(const std::vector<LabelledPoint>& points,
                      const std::function<bool(const HingeIndex&)>& is_selected);
 
