@@ -156,6 +156,15 @@ void FusedMap::forRegionSegments(const ConvexRegion& region, std::size_t* new_bl
   }
 }
 
+void FusedMap::requireInReach(const ConvexRegion& region) const {
+  if (region.empty()) return;
+  const double res = config_.resolution_m;
+  for (const double v : {region.minX(), region.maxX(), region.minY(), region.maxY()}) {
+    cellIndex(v / res - 0.5, "FusedMap");
+    cellIndex(v / res + 0.5, "FusedMap");
+  }
+}
+
 std::size_t FusedMap::allocate(const ConvexRegion& region) {
   std::size_t new_blocks = 0;
   forRegionSegments(region, &new_blocks, [](std::size_t, std::size_t, std::int32_t, std::int32_t, std::int32_t) {});

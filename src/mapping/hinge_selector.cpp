@@ -14,6 +14,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
+// HingeSet limits: lattice rows one region may span (10,000 km at 1 mm) and |lattice index|.
+constexpr double kMaxRows = 1e7;
+constexpr double kMaxIndex = 1073741824.0;  // 2^30
 // Added to every margin so that a hinge or cell centre exactly on the nominal boundary (distance
 // exactly r_c, where the kernel equals its cutoff and still counts) is inside despite round-off.
 constexpr double kRegionSlackM = 1e-9;
@@ -254,9 +257,17 @@ bool ConvexRegion::contains(double x, double y) const {
 HingeSet::HingeSet(const ConvexRegion& region, double s) {
   requirePositive("HingeSet hinge_spacing_m", s);
   if (region.empty()) return;
-  const auto j0 = static_cast<std::int32_t>(std::ceil(region.minY() / s));
-  const auto j1 = static_cast<std::int32_t>(std::floor(region.maxY() / s));
-  if (j1 < j0) return;
+  const double dj0 = std::ceil(region.minY() / s), dj1 = std::floor(region.maxY() / s);
+  if (dj1 < dj0) return;
+  // One entry per lattice row: refuse regions no scan can make (a sensor's range is far below
+  // this), and indices beyond int32 (checked in double, before any cast).
+  if (dj1 - dj0 > kMaxRows || !(std::abs(dj0) < kMaxIndex) || !(std::abs(dj1) < kMaxIndex) ||
+      !(std::abs(region.minX() / s) < kMaxIndex) || !(std::abs(region.maxX() / s) < kMaxIndex)) {
+    throw std::invalid_argument("HingeSet: region [" + std::to_string(region.minX()) + ", " +
+                                std::to_string(region.maxX()) + "] x [" + std::to_string(region.minY()) + ", " +
+                                std::to_string(region.maxY()) + "] m is too large for the hinge lattice");
+  }
+  const auto j0 = static_cast<std::int32_t>(dj0), j1 = static_cast<std::int32_t>(dj1);
   j_min_ = j0;
   rows_.reserve(static_cast<std::size_t>(j1 - j0 + 1));
   for (std::int32_t j = j0; j <= j1; ++j) {
@@ -292,6 +303,7 @@ HingeSelector::HingeSelector(const Config& config, const SparseBhm::Config& bhm)
   hinge_spacing_m_ = bhm.hinge_spacing_m;
   kernel_radius_m_ = bhm.cutoffRadius();
   margin_m_ = config_.hull_margin_m ? *config_.hull_margin_m : kernel_radius_m_;
+  max_abs_coordinate_m_ = SparseBhm(bhm).maxAbsCoordinateM();
 }
 
 HingeSelection HingeSelector::select(const std::vector<LabelledPoint>& points, const Point2& origin) const {
@@ -307,6 +319,11 @@ HingeSelection HingeSelector::select(const std::vector<LabelledPoint>& points, c
     if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m)) {
       throw std::invalid_argument("HingeSelector::select: training point " + std::to_string(n) +
                                   " has a non-finite coordinate");
+    }
+    if (std::abs(p.x_m) > max_abs_coordinate_m_ || std::abs(p.y_m) > max_abs_coordinate_m_) {
+      throw std::invalid_argument("HingeSelector::select: training point " + std::to_string(n) +
+                                  " is beyond the hinge lattice's reach of +-" + std::to_string(max_abs_coordinate_m_) +
+                                  " m");
     }
     if (std::hypot(p.x_m - origin.x_m, p.y_m - origin.y_m) <= config_.sensing_radius_m) {
       pts.push_back({p.x_m, p.y_m});

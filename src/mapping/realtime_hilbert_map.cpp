@@ -55,6 +55,7 @@ RealTimeHilbertMap::ScanStats RealTimeHilbertMap::integrate(const std::vector<La
   ScanStats s;
   auto t0 = Clock::now();
   HingeSelection sel = selector_.select(points, sensor_origin);  // validates every coordinate
+  map_.requireInReach(sel.reprediction_region);  // before anything changes: all or nothing
   s.select_ms = msSince(t0);
   s.points = points.size();
   s.hull_points = sel.hull_points;

@@ -497,3 +497,21 @@ TEST(FusedMapPipeline, StatsAndDegenerateInput) {
   const he::FusedCell far = rt.map().at(500.0, 500.0);
   EXPECT_FLOAT_EQ(far.variance, static_cast<float>(he::SparseBhm(rt.config().bhm).predict(0.0, 0.0).variance));
 }
+
+// Found in review: coordinates the BHM accepts but the fused map cannot index made integrate()
+// update the BHM and then throw, leaving the two inconsistent; far points reached an int cast.
+TEST(RealTimeHilbertMap, OutOfReachScansChangeNothing) {
+  he::RealTimeHilbertMap rt;
+  const std::vector<he::LabelledPoint> far = {{1.2e8, 0.0, true}, {1.2e8 - 1.0, 0.0, false}};
+  EXPECT_THROW(rt.integrate(far, {1.2e8 - 2.0, 0.0}), std::invalid_argument);
+  EXPECT_EQ(rt.bhm().scansIntegrated(), 0u);
+  EXPECT_EQ(rt.bhm().numUpdatedHinges(), 0u);
+  EXPECT_EQ(rt.map().numPredictedCells(), 0u);
+  const std::vector<he::LabelledPoint> beyond = {{1e12, 0.0, true}};
+  EXPECT_THROW(rt.integrate(beyond, {0.0, 0.0}), std::invalid_argument);
+  EXPECT_EQ(rt.bhm().scansIntegrated(), 0u);
+  // A normal scan still works afterwards.
+  rt.integrate({{1.0, 0.0, true}, {0.5, 0.0, false}}, {0.0, 0.0});
+  EXPECT_EQ(rt.bhm().scansIntegrated(), 1u);
+  EXPECT_GT(rt.map().numPredictedCells(), 0u);
+}

@@ -133,6 +133,10 @@ class FusedMap {
   /// needed; everything else untouched. O(cells in region * predictor cost).
   RefreshStats refresh(const ConvexRegion& region, const CellPredictor& predictor);
   RefreshStats refresh(const ConvexRegion& region, const SparseBhm& bhm);
+  /// Throws std::invalid_argument if `region` reaches beyond the cells this map can index
+  /// (|coordinate| < 1e9 cells); refresh() and allocate() would throw the same. Lets a caller check
+  /// before it changes anything else.
+  void requireInReach(const ConvexRegion& region) const;
   /// One step re-predicting every allocated cell. O(numCells() * predictor cost).
   RefreshStats refreshAll(const CellPredictor& predictor);
   RefreshStats refreshAll(const SparseBhm& bhm);

@@ -184,6 +184,7 @@ class HingeSelector {
   double hinge_spacing_m_;
   double kernel_radius_m_;
   double margin_m_;
+  double max_abs_coordinate_m_;  ///< SparseBhm::maxAbsCoordinateM() of the lattice
 };
 
 }  // namespace hilbert_explorer
