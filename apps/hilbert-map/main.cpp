@@ -76,13 +76,21 @@ struct Bounds {
   bool valid() const { return max_x >= min_x; }
 };
 
-he::GridSpec gridFor(const Bounds& b, double resolution_m, double margin_m) {
+// A grid over the bounds plus a margin; `what` names the option in the error for a grid too large.
+he::GridSpec gridFor(const Bounds& b, double resolution_m, double margin_m, const char* what) {
+  constexpr double kMaxCells = 2e8;  // 800 MB of floats per layer: far beyond any building
   he::GridSpec g;
   g.resolution_m = resolution_m;
   g.origin_x_m = std::floor((b.min_x - margin_m) / resolution_m) * resolution_m;
   g.origin_y_m = std::floor((b.min_y - margin_m) / resolution_m) * resolution_m;
-  g.width = static_cast<int>(std::ceil((b.max_x + margin_m - g.origin_x_m) / resolution_m));
-  g.height = static_cast<int>(std::ceil((b.max_y + margin_m - g.origin_y_m) / resolution_m));
+  const double w = std::ceil((b.max_x + margin_m - g.origin_x_m) / resolution_m);
+  const double h = std::ceil((b.max_y + margin_m - g.origin_y_m) / resolution_m);
+  if (!(w * h <= kMaxCells)) {
+    throw std::invalid_argument(std::string(what) + " " + std::to_string(resolution_m) + " m gives a grid of " +
+                                std::to_string(w) + " x " + std::to_string(h) + " cells (over 2e8): raise it");
+  }
+  g.width = static_cast<int>(w);
+  g.height = static_cast<int>(h);
   return g;
 }
 
@@ -138,11 +146,21 @@ int run(int argc, char** argv) {
   if (carmen.empty() == load_path.empty()) throw std::invalid_argument("give exactly one of --carmen FILE or --load FILE");
   if (holdout_every > 0 && holdout_fraction > 0.0) throw std::invalid_argument("give at most one of --holdout-every and --holdout-blocks");
   if (holdout_every == 1) throw std::invalid_argument("--holdout-every must be >= 2");
-  if (!(image_res > 0.0)) throw std::invalid_argument("--image-resolution must be > 0");
+  if (!(image_res > 0.0) || !std::isfinite(image_res)) throw std::invalid_argument("--image-resolution must be > 0");
+  if (!(baseline_res > 0.0) || !std::isfinite(baseline_res)) {
+    throw std::invalid_argument("--baseline-resolution must be > 0");
+  }
+  if (app.count("--holdout-blocks") > 0 && !(holdout_fraction > 0.0 && holdout_fraction < 1.0)) {
+    throw std::invalid_argument("--holdout-blocks must be in (0, 1)");
+  }
   tdc.free_space_from_no_return = no_return == "free";
   tdc.validate();
   bhm.validate();
-  fs::create_directories(out_dir);
+  // Every input is checked before the (long) mapping starts; outputs are written all or none at
+  // the end (OutputFiles), so an error leaves no half-written output.
+  const std::vector<he::Point2> query_points = query_path.empty() ? std::vector<he::Point2>{} : readQueryCsv(query_path);
+  he::OutputFiles outputs;
+  const std::string save_tmp = save_path.empty() ? std::string() : outputs.reserve(save_path);
 
   nlohmann::json summary;
   summary["version"] = he::versionString();
@@ -186,7 +204,7 @@ int run(int argc, char** argv) {
         }
       }
       he::LogOddsGrid::Config gc;
-      const he::GridSpec gs = gridFor(all, baseline_res, 1.0);
+      const he::GridSpec gs = gridFor(all, baseline_res, 1.0, "--baseline-resolution");
       gc.geometry = {gs.origin_x_m, gs.origin_y_m, baseline_res, gs.width, gs.height};
       grid.emplace(gc);
       octo.emplace(baseline_res);
@@ -290,15 +308,17 @@ int run(int argc, char** argv) {
                        {"free_sample_spacing_m", tdc.free_sample_spacing_m}, {"no_return", no_return}};
 
   if (!bounds.valid()) throw std::runtime_error("the map holds no data to draw");
-  const he::GridSpec gs = gridFor(bounds, image_res, 1.0);
+  const he::GridSpec gs = gridFor(bounds, image_res, 1.0, "--image-resolution");
   auto t0 = Clock::now();
   const he::GridPrediction pred = map->predictGrid(gs);
   const double predict_ms = msSince(t0);
   summary["prediction"] = {{"cells", static_cast<long long>(gs.width) * gs.height}, {"ms", predict_ms},
                            {"points_per_second", 1e3 * gs.width * gs.height / std::max(predict_ms, 1e-9)}};
-  he::writeImage((fs::path(out_dir) / "occupancy.png").string(), he::renderOccupancy(pred.p_occupied));
-  he::writeImage((fs::path(out_dir) / "variance.png").string(),
-                 he::renderVariance(pred.variance));
+  const auto image = [&](const char* name, const cv::Mat& picture) {
+    outputs.add((fs::path(out_dir) / name).string(), he::encodeImage(".png", picture));
+  };
+  image("occupancy.png", he::renderOccupancy(pred.p_occupied));
+  image("variance.png", he::renderVariance(pred.variance));
   // Entropy of the same prediction; frontier dynamics |P_t - P_t-1| of the last mapped scan, from
   // the fused real-time map (a loaded map has no last step).
   cv::Mat entropy(pred.p_occupied.size(), CV_32F);
@@ -307,32 +327,29 @@ int run(int argc, char** argv) {
       entropy.at<float>(r, c) = static_cast<float>(he::binaryEntropy(pred.p_occupied.at<float>(r, c)));
     }
   }
-  he::writeImage((fs::path(out_dir) / "entropy.png").string(), he::renderEntropyImage(entropy));
-  if (rt) {
-    he::writeImage((fs::path(out_dir) / "frontier_dynamics.png").string(),
-                   he::renderFrontierDynamicsImage(rt->map().window(gs).frontier_dynamics));
-  }
+  image("entropy.png", he::renderEntropyImage(entropy));
+  if (rt) image("frontier_dynamics.png", he::renderFrontierDynamicsImage(rt->map().window(gs).frontier_dynamics));
   summary["images"] = rt ? nlohmann::json::array({"occupancy.png", "variance.png", "entropy.png", "frontier_dynamics.png"})
                          : nlohmann::json::array({"occupancy.png", "variance.png", "entropy.png"});
 
   if (!query_path.empty()) {
-    const auto pts = readQueryCsv(query_path);
     std::ostringstream os;
     os.precision(17);
     os << "x,y,p_occupied,variance\n";
-    for (const auto& p : pts) {
+    for (const auto& p : query_points) {
       const auto r = map->predict(p.x_m, p.y_m);
       os << p.x_m << ',' << p.y_m << ',' << r.p_occupied << ',' << r.variance << '\n';
     }
     if (query_out.empty()) query_out = (fs::path(out_dir) / "query.csv").string();
-    he::writeFileAtomic(query_out, os.str());
-    summary["query"] = {{"points", pts.size()}, {"file", query_out}};
+    outputs.add(query_out, os.str());
+    summary["query"] = {{"points", query_points.size()}, {"file", query_out}};
   }
   if (!save_path.empty()) {
-    map->save(save_path);
+    map->save(save_tmp);
     summary["saved"] = save_path;
   }
-  he::writeFileAtomic((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  outputs.add((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  outputs.commit();
   std::cout << summary.dump(2) << std::endl;
   return 0;
 }

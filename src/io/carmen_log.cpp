@@ -136,10 +136,21 @@ void writeCarmenLog(std::ostream& out, const std::vector<LaserScan>& scans, cons
     std::snprintf(buf, sizeof buf, "FLASER %zu", n);
     line = buf;
     for (std::size_t i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, " %.3f", scan.isNoReturn(i) ? options.no_return_range_m : scan.ranges_m[i]);
+      const double r = scan.isNoReturn(i) ? options.no_return_range_m : scan.ranges_m[i];
+      if (std::isfinite(r) && !(std::abs(r) < 1e15)) {
+        throw std::invalid_argument("writeCarmenLog: scan " + std::to_string(s) + " has a range beyond 1e15");
+      }
+      std::snprintf(buf, sizeof buf, " %.3f", r);
       line += buf;
     }
     const Pose2& p = scan.T_map_sensor;
+    // Fixed-point fields must fit the line buffer (and any real map): |value| < 1e15.
+    for (const double v : {p.x_m, p.y_m, p.theta_rad, options.time_offset_s + scan.stamp_s}) {
+      if (!(std::abs(v) < 1e15)) {
+        throw std::invalid_argument("writeCarmenLog: scan " + std::to_string(s) +
+                                    " has a pose or time that is not finite or beyond 1e15");
+      }
+    }
     std::snprintf(buf, sizeof buf, " %.6f %.6f %.6f", p.x_m, p.y_m, p.theta_rad);
     line += buf;
     line += buf;  // odometry = the pose

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -83,9 +84,22 @@ cv::Mat renderVariance(const cv::Mat& variance) {
   return renderScalar(logv, lo, hi, "log10 variance");
 }
 
+std::string encodeImage(const std::string& extension, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  bool ok = false;
+  try {
+    ok = cv::imencode(extension, image, bytes);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) throw std::runtime_error("cannot encode an image as '" + extension + "'");
+  return std::string(bytes.begin(), bytes.end());
+}
+
 void writeImage(const std::string& path, const cv::Mat& image) {
-  const auto dot = path.find_last_of('.');
-  const std::string ext = dot == std::string::npos ? ".png" : path.substr(dot);
+  // The extension of the file name (not of a dotted folder); none: PNG.
+  std::string ext = std::filesystem::path(path).extension().string();
+  if (ext.empty()) ext = ".png";
   const std::string tmp = path + ".tmp" + ext;
   bool ok = false;
   try {

@@ -57,13 +57,15 @@ std::vector<bool> holdoutBlocks(std::size_t num_scans, double fraction, std::siz
   const auto total = static_cast<std::size_t>(std::lround(fraction * static_cast<double>(num_scans)));
   if (total == 0) return mask;
   const std::size_t blocks = (total + block_length - 1) / block_length;
-  const std::size_t stride = num_scans / blocks;  // one block per stride, centred in it
-  std::size_t left = total;
+  // The scans not held out form blocks + 1 equal gaps (before, between and after the blocks), so
+  // blocks never overlap and exactly `total` scans are held out.
+  const double gap = static_cast<double>(num_scans - total) / static_cast<double>(blocks + 1);
+  std::size_t held_before = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t len = std::min(block_length, left);
-    const std::size_t start = b * stride + (stride > len ? (stride - len) / 2 : 0);
+    const std::size_t len = std::min(block_length, total - held_before);
+    const auto start = static_cast<std::size_t>(std::floor(gap * static_cast<double>(b + 1))) + held_before;
     for (std::size_t i = start; i < std::min(num_scans, start + len); ++i) mask[i] = true;
-    left -= len;
+    held_before += len;
   }
   return mask;
 }

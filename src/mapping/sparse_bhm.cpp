@@ -174,6 +174,7 @@ std::int64_t SparseBhm::slotOf(const HingeIndex& h, bool allocate) {
 }
 
 HingeIndex SparseBhm::nearestHinge(double x_m, double y_m) const {
+  requireInReach("nearestHinge", x_m, y_m);
   return {static_cast<std::int32_t>(std::lround(x_m / config_.hinge_spacing_m)),
           static_cast<std::int32_t>(std::lround(y_m / config_.hinge_spacing_m))};
 }
@@ -635,6 +636,9 @@ SparseBhm SparseBhm::load(const std::string& path) {
   }
   std::uint32_t version;
   std::memcpy(&version, buf.data() + sizeof(kMagic), sizeof(version));
+  if (version == 0) {
+    throw std::runtime_error("SparseBhm::load: '" + path + "' has an invalid format version 0");
+  }
   if (version > kFileVersion) {
     throw std::runtime_error("SparseBhm::load: '" + path + "' has format version " + std::to_string(version) +
                              ", newer than this library's " + std::to_string(kFileVersion));

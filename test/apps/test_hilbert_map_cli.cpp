@@ -133,12 +133,18 @@ TEST_F(HilbertMapCli, BadInputGivesOneLineErrorAndNonZeroExit) {
       {"--carmen " + log_.string() + out + " --query " + (dir_ / "bad.csv").string(), "bad.csv:3"},
       {"--load " + (dir_ / "notamap.bhm").string() + out, "not a hilbert_explorer map"},
       {out, "--carmen"},
+      // Errors found only after mapping leave nothing behind either (found in review).
+      {"--carmen " + log_.string() + out + " --save /nonexistent/dir/m.bhm", "SparseBhm::save"},
+      {"--carmen " + log_.string() + out + " --image-resolution 1e-9", "--image-resolution"},
+      {"--carmen " + log_.string() + out + " --baselines --baseline-resolution 0", "--baseline-resolution"},
+      {"--carmen " + log_.string() + out + " --holdout-blocks -0.5", "--holdout-blocks"},
+      {"--carmen " + log_.string() + out + " --map-resolution 0.5", "resolution"},
   };
   for (const auto& c : cases) {
     const CliRun r = runMap(c.args, dir_);
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << " -> " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(dir_ / "o" / "summary.json")) << c.args;
+    EXPECT_FALSE(fs::exists(dir_ / "o")) << c.args;  // no output folder, no half-written files
   }
 }

@@ -66,4 +66,13 @@ TEST(Holdout, EveryKAndBlocks) {
   }
   EXPECT_EQ(runs, (std::vector<int>{40, 40, 11}));
   EXPECT_THROW(he::holdoutBlocks(10, 1.5, 4), std::invalid_argument);
+  // Exactly round(fraction * n) held out for any split (found in review: 10 / 0.9 / 4 gave 8).
+  for (std::size_t n : {10u, 37u, 100u, 910u}) {
+    for (double f : {0.05, 0.1, 0.5, 0.9}) {
+      for (std::size_t len : {1u, 4u, 40u}) {
+        const auto m = he::holdoutBlocks(n, f, len);
+        EXPECT_EQ(static_cast<long>(std::count(m.begin(), m.end(), true)), std::lround(f * n)) << n << " " << f << " " << len;
+      }
+    }
+  }
 }

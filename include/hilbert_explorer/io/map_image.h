@@ -22,6 +22,10 @@ cv::Mat renderScalar(const cv::Mat& values, double vmin, double vmax, const std:
 /// the whole decades that bracket its finite values (at least 1e-6), titled "log10 variance".
 cv::Mat renderVariance(const cv::Mat& variance);
 
+/// Encodes an image in the format of `extension` (".png", ".jpg", ...) into bytes. Throws
+/// std::runtime_error if OpenCV cannot.
+std::string encodeImage(const std::string& extension, const cv::Mat& image);
+
 /// Writes an image atomically (temporary file renamed into place); the format follows the
 /// extension. Throws std::runtime_error naming the file on failure.
 void writeImage(const std::string& path, const cv::Mat& image);

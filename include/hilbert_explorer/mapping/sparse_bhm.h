@@ -158,7 +158,7 @@ class SparseBhm {
   bool hingePosterior(const HingeIndex& h, double* mean, double* variance) const;
   /// Calls f(index, mean, variance) for every hinge in an allocated block.
   void forEachHinge(const std::function<void(const HingeIndex&, double, double)>& f) const;
-  /// Lattice index of the hinge nearest to a point.
+  /// Lattice index of the hinge nearest to a point (throws like predict() beyond the lattice).
   HingeIndex nearestHinge(double x_m, double y_m) const;
   /// Position of a hinge in metres.
   Point2 hingePosition(const HingeIndex& h) const;
