@@ -49,6 +49,34 @@ struct DynamicWithoutCount {
   bool step(const State&, const Action&, State&, Eigen::VectorXd&) const { return false; }
   void rollout(const State&, Rng&, int, Eigen::VectorXd&) const {}
 };
+// Found in review: outputs taken by value compiled, and the planner then saw none of them.
+struct StepOutputsByValue {
+  using State = int;
+  using Action = int;
+  static constexpr int kNumObjectives = 2;
+  void actions(const State&, std::vector<Action>&) const {}
+  bool step(const State&, const Action&, State, RewardVector<2>) const { return false; }
+  void rollout(const State&, Rng&, int, RewardVector<2>&) const {}
+};
+struct RolloutRngByValue {
+  using State = int;
+  using Action = int;
+  static constexpr int kNumObjectives = 2;
+  void actions(const State&, std::vector<Action>&) const {}
+  bool step(const State&, const Action&, State&, RewardVector<2>&) const { return false; }
+  void rollout(const State&, Rng, int, RewardVector<2>&) const {}
+};
+struct ActionsByConstRef {
+  using State = int;
+  using Action = int;
+  static constexpr int kNumObjectives = 2;
+  void actions(const State&, const std::vector<Action>&) const {}
+  bool step(const State&, const Action&, State&, RewardVector<2>&) const { return false; }
+  void rollout(const State&, Rng&, int, RewardVector<2>&) const {}
+};
+static_assert(!isParetoMctsProblem<StepOutputsByValue>(), "step's outputs must be references");
+static_assert(!isParetoMctsProblem<RolloutRngByValue>(), "rollout's rng must be a reference");
+static_assert(!isParetoMctsProblem<ActionsByConstRef>(), "actions' out must be a non-const reference");
 static_assert(isParetoMctsProblem<MoBandit>(), "the bandit models the concept");
 static_assert(isParetoMctsProblem<DeepSeaTreasure>(), "DST models the concept");
 static_assert(isParetoMctsProblem<GridWorldDynamic>(), "run-time D models the concept");

@@ -189,32 +189,42 @@ struct ObjectivesOf<
   static constexpr int kValue = static_cast<int>(P::kNumObjectives);
 };
 
-template <class P, class S, class A, class = void>
-struct HasActions : std::false_type {};
+// Each output parameter must be a non-const lvalue reference: a Problem taking one by value (or
+// by const reference) would compile but the planner would never see what it writes. So a call
+// must work with lvalues and must NOT work when that argument is an rvalue.
+template <class P, class S, class V, class = void>
+struct ActionsCall : std::false_type {};
+template <class P, class S, class V>
+struct ActionsCall<P, S, V,
+                   std::void_t<decltype(std::declval<const P&>().actions(std::declval<const S&>(),
+                                                                          std::declval<V>()))>>
+    : std::true_type {};
 template <class P, class S, class A>
-struct HasActions<P, S, A,
-                  std::void_t<decltype(std::declval<const P&>().actions(
-                      std::declval<const S&>(), std::declval<std::vector<A>&>()))>>
-    : std::true_type {};
+struct HasActions
+    : std::bool_constant<ActionsCall<P, S, std::vector<A>&>::value && !ActionsCall<P, S, std::vector<A>&&>::value> {};
 
-template <class P, class S, class A, class R, class = void>
-struct HasStep : std::false_type {};
+template <class P, class S, class A, class N, class R, class = void>
+struct StepCall : std::false_type {};
+template <class P, class S, class A, class N, class R>
+struct StepCall<P, S, A, N, R,
+                std::enable_if_t<std::is_convertible<decltype(std::declval<const P&>().step(
+                                                         std::declval<const S&>(), std::declval<const A&>(),
+                                                         std::declval<N>(), std::declval<R>())),
+                                                     bool>::value>> : std::true_type {};
 template <class P, class S, class A, class R>
-struct HasStep<
-    P, S, A, R,
-    std::enable_if_t<std::is_convertible<decltype(std::declval<const P&>().step(
-                                             std::declval<const S&>(), std::declval<const A&>(),
-                                             std::declval<S&>(), std::declval<R&>())),
-                                         bool>::value>> : std::true_type {};
+struct HasStep : std::bool_constant<StepCall<P, S, A, S&, R&>::value && !StepCall<P, S, A, S&&, R&>::value &&
+                                    !StepCall<P, S, A, S&, R&&>::value> {};
 
-template <class P, class S, class R, class = void>
-struct HasRollout : std::false_type {};
-template <class P, class S, class R>
-struct HasRollout<
-    P, S, R,
-    std::void_t<decltype(std::declval<const P&>().rollout(
-        std::declval<const S&>(), std::declval<Rng&>(), std::declval<int>(), std::declval<R&>()))>>
+template <class P, class S, class G, class R, class = void>
+struct RolloutCall : std::false_type {};
+template <class P, class S, class G, class R>
+struct RolloutCall<P, S, G, R,
+                   std::void_t<decltype(std::declval<const P&>().rollout(
+                       std::declval<const S&>(), std::declval<G>(), std::declval<int>(), std::declval<R>()))>>
     : std::true_type {};
+template <class P, class S, class R>
+struct HasRollout : std::bool_constant<RolloutCall<P, S, Rng&, R&>::value && !RolloutCall<P, S, Rng&&, R&>::value &&
+                                       !RolloutCall<P, S, Rng&, R&&>::value> {};
 
 template <class P, class = void>
 struct HasNumObjectives : std::false_type {};
@@ -280,17 +290,18 @@ struct ProblemCheck {
   static constexpr bool kActions = kRuntimeD && HasActions<P, S, A>::value;
   static_assert(!kRuntimeD || kActions,
                 "ParetoMcts<Problem>: Problem must provide "
-                "`void actions(const State& s, std::vector<Action>& out) const`");
+                "`void actions(const State& s, std::vector<Action>& out) const` (out by non-const reference)");
   static constexpr bool kStep = kActions && HasStep<P, S, A, R>::value;
   static_assert(
       !kActions || kStep,
       "ParetoMcts<Problem>: Problem must provide `bool step(const State& s, const Action& "
-      "a, State& next, planning::RewardVector<kNumObjectives>& reward) const`");
+      "a, State& next, planning::RewardVector<kNumObjectives>& reward) const` (next and reward by "
+      "non-const reference)");
   static constexpr bool kRollout = kStep && HasRollout<P, S, R>::value;
   static_assert(!kStep || kRollout,
                 "ParetoMcts<Problem>: Problem must provide `void rollout(const State& s, "
                 "planning::Rng& rng, int depth, planning::RewardVector<kNumObjectives>& value) "
-                "const`");
+                "const` (rng and value by non-const reference)");
   static constexpr bool value = kRollout;
 };
 
