@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/io/console.h"
 
 namespace hilbert_explorer {
 namespace {
@@ -609,20 +610,10 @@ void SparseBhm::save(const std::string& path) const {
   const std::uint64_t sum = fnv1a(w.bytes().data(), w.bytes().size());
   w.put(sum);
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("SparseBhm::save: cannot open '" + tmp + "' for writing");
-    out.write(w.bytes().data(), static_cast<std::streamsize>(w.bytes().size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("SparseBhm::save: write to '" + tmp + "' failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("SparseBhm::save: cannot rename '" + tmp + "' to '" + path + "'");
+  try {
+    writeFileAtomic(path, std::string(w.bytes().begin(), w.bytes().end()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("SparseBhm::save: ") + e.what());
   }
 }
 
