@@ -72,6 +72,16 @@ std::uint64_t bitsOf(double v) {
   return u;
 }
 
+// A stream key from a value in whole units of 1 / per_unit (microseconds, micrometres,
+// microradians): drivers that carry the same scan differently (a ROS stamp in whole nanoseconds, a
+// pose through a tf quaternion) differ far below that and get the same stream. Values too large
+// for an integer (or not finite) key by their bits.
+std::uint64_t keyOf(double v, double per_unit) {
+  const double q = std::round(v * per_unit);
+  if (!std::isfinite(q) || std::abs(q) > 9.0e15) return bitsOf(v);
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(q));
+}
+
 }  // namespace
 
 std::string toString(ScanToTrainingData::FreePointPlacement placement) {
@@ -90,9 +100,9 @@ TrainingData ScanToTrainingData::operator()(const LaserScan& scan) const {
   out.points.reserve(beams.size() * 4);
   const bool shift = config_.free_point_placement == FreePointPlacement::kShifted;
   // The scan's own stream, from the scan itself: the same scan always gets the same offsets.
-  std::uint64_t key = bitsOf(scan.stamp_s);
+  std::uint64_t key = keyOf(scan.stamp_s, 1e6);
   for (const double v : {scan.T_map_sensor.x_m, scan.T_map_sensor.y_m, scan.T_map_sensor.theta_rad}) {
-    key = detail::streamState(key, bitsOf(v));
+    key = detail::streamState(key, keyOf(v, 1e6));
   }
   std::uint64_t state = detail::streamState(config_.seed, key);
   for (const UsableBeam& b : beams) {

@@ -87,6 +87,16 @@ TEST(ScanToTrainingData, ShiftedFreePointsFillTheirStrataReproducibly) {
   }
   EXPECT_GT(differ_stamp, free_points / 2);
   EXPECT_GT(differ_seed, free_points / 2);
+  // The same scan carried by another driver: a stamp rounded to whole nanoseconds (ROS), a pose
+  // through a quaternion (tf): the same points (the key is the stamp to the microsecond, the
+  // pose to the micrometre and microradian).
+  auto carried = scan;
+  carried.stamp_s += 3e-10;
+  carried.T_map_sensor.x_m += 4e-15;
+  carried.T_map_sensor.theta_rad = std::nextafter(carried.T_map_sensor.theta_rad, 10.0);
+  const auto same = f(carried);
+  ASSERT_EQ(same.points.size(), td.points.size());
+  for (std::size_t i = 0; i < td.points.size(); ++i) EXPECT_NEAR(same.points[i].x_m, td.points[i].x_m, 1e-12) << i;
   EXPECT_EQ(he::parseFreePointPlacement("stratified"), he::ScanToTrainingData::FreePointPlacement::kStratified);
   EXPECT_EQ(he::toString(he::ScanToTrainingData::FreePointPlacement::kShifted), "shifted");
   EXPECT_THROW(he::parseFreePointPlacement("random"), std::invalid_argument);
