@@ -22,6 +22,14 @@ double threadCpuMs() {
 
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 
+// Thresholds on travel, turn and elapsed time compare with a tolerance far below anything
+// physical: the driver's poses and times carry rounding (a 0.5 m/s robot scanning at 10 Hz meets
+// the 0.2 m travel rule exactly every 4th scan; ROS stamps are whole nanoseconds), and which side
+// of a tie the rounding falls on must not decide which scans are mapped or when a cycle runs.
+constexpr double kTieLengthM = 1e-6;
+constexpr double kTieAngleRad = 1e-6;
+constexpr double kTieTimeS = 1e-6;
+
 // Points every `step_m` along a polyline from arc length s0 to s1.
 std::vector<Point2> samplePath(const std::vector<Point2>& path, double s0, double s1, double step_m) {
   std::vector<Point2> out;
@@ -126,13 +134,23 @@ bool Explorer::addScan(const LaserScan& scan) {
     out_of_turn = true;
   }
   if (last_integrated_ && !out_of_turn) {
-    const bool moved = distance(s.position(), last_integrated_->position()) >= config_.integrate_min_travel_m;
-    const bool turned = std::abs(wrapAngle(s.theta_rad - last_integrated_->theta_rad)) >= config_.integrate_min_turn_rad;
+    const bool moved = distance(s.position(), last_integrated_->position()) >= config_.integrate_min_travel_m - kTieLengthM;
+    const bool turned = std::abs(wrapAngle(s.theta_rad - last_integrated_->theta_rad)) >= config_.integrate_min_turn_rad - kTieAngleRad;
     if (!moved && !turned) return false;
   }
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuMs();
-  TrainingData td = to_points_(scan);
+  // The free points' stream key counts the stamp from the first scan (see the header); a driver
+  // whose clock starts at 0 (Mission) needs no copy.
+  if (!first_stamp_s_) first_stamp_s_ = scan.stamp_s;
+  TrainingData td;
+  if (*first_stamp_s_ == 0.0) {
+    td = to_points_(scan);
+  } else {
+    LaserScan keyed = scan;
+    keyed.stamp_s = scan.stamp_s - *first_stamp_s_;
+    td = to_points_(keyed);
+  }
   if (config_.footprint_free_radius_m > 0.0) {
     // Centre, a ring at half the radius and one at the radius: spaced within a kernel radius.
     const double r = config_.footprint_free_radius_m;
@@ -349,7 +367,7 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
 
 VelocityCommand Explorer::update(const Pose2& pose, double time_s) {
   if (finished_) return {};
-  bool due = !plan_ || replan_now_ || time_s - last_cycle_s_ >= config_.check_period_s;
+  bool due = !plan_ || replan_now_ || time_s - last_cycle_s_ >= config_.check_period_s - kTieTimeS;
   if (plan_ && follower_) {
     if (follower_->done()) due = true;
     if (plan_->commit_m > 0.0 && follower_->progressM() >= plan_->commit_m) due = true;
@@ -368,7 +386,7 @@ VelocityCommand Explorer::update(const Pose2& pose, double time_s) {
     if (d < goal_best_distance_m_ - config_.progress_min_m) {
       goal_best_distance_m_ = d;
       goal_progress_s_ = time_s;
-    } else if (time_s - goal_progress_s_ > config_.progress_timeout_s) {
+    } else if (time_s - goal_progress_s_ > config_.progress_timeout_s + kTieTimeS) {
       blacklist_.points.push_back(*plan_->goal);
       progress_goal_.reset();
       plan_.reset();

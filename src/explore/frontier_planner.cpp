@@ -112,7 +112,7 @@ PlanOutcome FrontierPlanner::plan(const PlanningContext& context) {
   const Plan* cur = context.current();
   if (cur && cur->goal && !context.currentBlocked()) {
     const bool alive = frontierNear(context, *cur->goal, config_.vanished_radius_m);
-    const bool periodic = config_.replan_period_s > 0.0 && context.timeS() - planned_at_s_ >= config_.replan_period_s;
+    const bool periodic = config_.replan_period_s > 0.0 && context.timeS() - planned_at_s_ >= config_.replan_period_s - 1e-6;  // a driver's rounded clock must not skip a period
     if (alive && !periodic) return PlanOutcome::keep();
   }
   const std::optional<FrontierGoal> goal = selectFrontierGoal(context, config_.scoring);

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hilbert_explorer/explore/mission.h"
+#include "hilbert_explorer/explore/planners.h"
 #include "hilbert_explorer/io/map_loader.h"
 
 namespace he = hilbert_explorer;
@@ -86,6 +89,56 @@ TEST(Mission, TheSameSeedGivesTheSameRun) {
   c.seed = 4;
   const he::MissionResult d = he::Mission(world, c).run();
   EXPECT_NE(d.path_m, a.path_m);
+}
+
+// The Mission loop driven as the ROS nodes drive it (explorer_node with a lockstep sim_node): the
+// clock starts at 1 s and stamps are whole nanoseconds (ros::Time), poses come through tf
+// quaternions. The explorer must see the same scans as the same scans and the same moments as the
+// same moments, so the run is the CLI's to the last bit (the ranges are kept double here: float32
+// LaserScan ranges are another measurement, not another representation).
+TEST(Mission, TheDriversClockOriginAndRoundingDoNotChangeTheRun) {
+  const auto world = projectMap("rooms.yaml");
+  he::MissionConfig c = missionConfig("pareto-mcts", 1);
+  c.sim.scanner.seed = c.seed;
+  c = he::fitExplorerToRobot(c);
+  const auto rosTime = [](double t) {  // ros::Time(1 + t).toSec()
+    const double x = 1.0 + t;
+    const double sec = std::floor(x);
+    return sec + 1e-9 * std::round((x - sec) * 1e9);
+  };
+  const auto viaQuaternion = [](const he::Pose2& p) {
+    const double z = std::sin(0.5 * p.theta_rad), w = std::cos(0.5 * p.theta_rad);
+    return he::Pose2{p.x_m, p.y_m, std::atan2(2.0 * w * z, 1.0 - 2.0 * z * z)};
+  };
+  const auto drive = [&](bool as_ros) {
+    he::Simulation sim(world, he::resolveStartPose(*world, c.start, c.sim.robot.radius_m), c.sim);
+    he::Explorer ex(c.explorer, he::makePlanner(c.planner, c.planners, c.explorer.limits));
+    const auto feed = [&](he::LaserScan s) {
+      if (as_ros) {
+        s.stamp_s = rosTime(s.stamp_s);
+        s.T_map_sensor = viaQuaternion(s.T_map_sensor);
+      }
+      ex.addScan(s);
+    };
+    feed(sim.scan());
+    std::vector<he::Pose2> poses;
+    while (!ex.finished() && sim.timeS() < 25.0) {
+      const he::VelocityCommand cmd =
+          ex.update(as_ros ? viaQuaternion(sim.pose()) : sim.pose(), as_ros ? rosTime(sim.timeS()) : sim.timeS());
+      const auto r = sim.step(cmd);
+      if (r.scan) feed(*r.scan);
+      poses.push_back(sim.pose());
+    }
+    return std::make_pair(poses, ex.scansIntegrated());
+  };
+  const auto [cli, cli_scans] = drive(false);
+  const auto [ros, ros_scans] = drive(true);
+  EXPECT_EQ(ros_scans, cli_scans);
+  ASSERT_EQ(ros.size(), cli.size());
+  for (std::size_t i = 0; i < cli.size(); ++i) {
+    ASSERT_NEAR(ros[i].x_m, cli[i].x_m, 1e-9) << "step " << i;
+    ASSERT_NEAR(ros[i].y_m, cli[i].y_m, 1e-9) << "step " << i;
+  }
 }
 
 // The fork map (hilbert-make-maps): from the start (8, 10) a small room with two alcoves lies to

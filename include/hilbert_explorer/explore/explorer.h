@@ -13,6 +13,10 @@
 /// there): free points on a disc of `footprint_free_radius_m` (0: none). Without them the BHM has
 /// no data within half a free-point spacing of the sensor and the robot would stand in unknown
 /// space. Integrated scans also update the frontier-dynamics memory (map_view.h).
+/// The free points' random offsets are keyed on the scan's pose and its stamp since the first scan
+/// (training_data.h), so that the driver's clock origin (simulated time from 0, ROS time, Unix
+/// time) and its sub-microsecond rounding do not change the map: the ROS nodes and
+/// hilbert-explore build the same map from the same scans.
 ///
 /// **Something new in the way.** The map is slow to unlearn free space it has seen many times (an
 /// obstacle that appears there reads p ~ 0.5 for seconds, even with the robot's laser on it from
@@ -202,6 +206,7 @@ class Explorer {
   GoalBlacklist blacklist_;
   std::vector<CycleStats> cycles_;
   std::optional<Pose2> last_integrated_;
+  std::optional<double> first_stamp_s_;  ///< the first scan's stamp: the origin of the scans' stream keys
   double map_ms_since_cycle_ = 0.0;
   double map_cpu_ms_since_cycle_ = 0.0;
   std::size_t scans_since_cycle_ = 0;
