@@ -139,6 +139,8 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.explorer.view.wall_band_m; }));
   k.push_back(dbl("view.clearance_margin_m", "kept free around the footprint when planning",
                   [](MissionConfig& c) -> double& { return c.explorer.view.clearance_margin_m; }));
+  k.push_back(dbl("view.passage_margin_m", "least margin of a path in a narrow passage",
+                  [](MissionConfig& c) -> double& { return c.explorer.view.passage_margin_m; }));
   // ---- the explorer loop
   k.push_back(dbl("explorer.integrate_min_travel_m", "integrate a scan after this much travel",
                   [](MissionConfig& c) -> double& { return c.explorer.integrate_min_travel_m; }));

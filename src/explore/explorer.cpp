@@ -1,6 +1,7 @@
 #include "hilbert_explorer/explore/explorer.h"
 
 #include <algorithm>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -174,9 +175,9 @@ bool Explorer::addScan(const LaserScan& scan) {
 
 bool Explorer::remainingPathBlocked(const Pose2& pose) const {
   if (!plan_ || !follower_ || !view_) return false;
-  // The path was planned with the clearance margin; a newly seen obstacle that leaves the robot's
-  // own disc free still lets it pass (half the margin is kept as slack).
-  const double radius = config_.view.robot_radius_m + 0.5 * config_.view.clearance_margin_m;
+  // The path was planned with the clearance margin where it fits and the passage margin where it
+  // does not; a newly seen obstacle that leaves the passage disc free still lets it pass.
+  const double radius = config_.view.passageRadiusM();
   const double s0 = follower_->progressM();
   // A path that starts inside that clearance leads out of it (the path search's way out of a
   // tight spot): its leading stretch near the robot is not held against it.
@@ -261,6 +262,28 @@ std::optional<Plan> Explorer::recoveryPlan(const PlanningContext& context) const
   return plan;
 }
 
+Explorer::GoalProgress& Explorer::progressOf(const Point2& goal, double distance_m, double time_s) {
+  // Forget the goals not current within the timeout (a goal chosen again later starts afresh).
+  goal_progress_.erase(std::remove_if(goal_progress_.begin(), goal_progress_.end(),
+                                      [&](const GoalProgress& g) {
+                                        return time_s - g.current_s > config_.progress_timeout_s + kTieTimeS;
+                                      }),
+                       goal_progress_.end());
+  auto it = std::find_if(goal_progress_.begin(), goal_progress_.end(), [&](const GoalProgress& g) {
+    return distance(g.goal, goal) <= config_.blacklist_radius_m;
+  });
+  if (it == goal_progress_.end()) {
+    goal_progress_.push_back({goal, distance_m, time_s, time_s});
+    return goal_progress_.back();
+  }
+  if (distance_m < it->best_distance_m - config_.progress_min_m) {
+    it->best_distance_m = distance_m;
+    it->progress_s = time_s;
+  }
+  it->current_s = time_s;
+  return *it;
+}
+
 void Explorer::adopt(Plan plan, const Pose2& pose, double time_s) {
   if (plan.path.size() < 2) {
     plan_.reset();
@@ -269,22 +292,10 @@ void Explorer::adopt(Plan plan, const Pose2& pose, double time_s) {
   }
   plan.path.front() = pose.position();  // the follower starts where the robot is
   follower_.emplace(plan.path, config_.follower);
-  if (plan.goal) {
-    // Replanning to the same goal is not progress: its clock runs on (else a robot that replans
-    // every cycle, e.g. because its path is blocked each time, would never blacklist it).
-    const bool same_goal = progress_goal_ && distance(*progress_goal_, *plan.goal) <= config_.blacklist_radius_m;
-    const double d = distance(pose.position(), *plan.goal);
-    if (!same_goal) {
-      goal_best_distance_m_ = d;
-      goal_progress_s_ = time_s;
-    } else if (d < goal_best_distance_m_ - config_.progress_min_m) {
-      goal_best_distance_m_ = d;
-      goal_progress_s_ = time_s;
-    }
-    progress_goal_ = plan.goal;
-  } else {
-    progress_goal_.reset();  // a plan of the planner's own (a local trajectory): a goal later starts afresh
-  }
+  // Replanning to the same goal, or back to a goal of the last progress_timeout_s, is not
+  // progress: its clock runs on (else a robot that replans every cycle, e.g. because its path is
+  // blocked each time, or that swings between two goals, would never blacklist them).
+  if (plan.goal) progressOf(*plan.goal, distance(pose.position(), *plan.goal), time_s);
   plan_ = std::move(plan);
 }
 
@@ -382,13 +393,13 @@ VelocityCommand Explorer::update(const Pose2& pose, double time_s) {
   }
   // Progress towards a frontier goal; blacklist it after the timeout.
   if (plan_->goal) {
-    const double d = distance(pose.position(), *plan_->goal);
-    if (d < goal_best_distance_m_ - config_.progress_min_m) {
-      goal_best_distance_m_ = d;
-      goal_progress_s_ = time_s;
-    } else if (time_s - goal_progress_s_ > config_.progress_timeout_s + kTieTimeS) {
+    const GoalProgress& g = progressOf(*plan_->goal, distance(pose.position(), *plan_->goal), time_s);
+    if (time_s - g.progress_s > config_.progress_timeout_s + kTieTimeS) {
       blacklist_.points.push_back(*plan_->goal);
-      progress_goal_.reset();
+      const Point2 goal = *plan_->goal;
+      goal_progress_.erase(std::remove_if(goal_progress_.begin(), goal_progress_.end(),
+                                          [&](const GoalProgress& r) { return distance(r.goal, goal) <= config_.blacklist_radius_m; }),
+                           goal_progress_.end());
       plan_.reset();
       follower_.reset();
       replan_now_ = true;

@@ -17,6 +17,8 @@ void MapViewConfig::validate() const {
   requireNonNegative("MapViewConfig::wall_band_m", wall_band_m);
   requirePositive("MapViewConfig::robot_radius_m", robot_radius_m);
   requireNonNegative("MapViewConfig::clearance_margin_m", clearance_margin_m);
+  requireField(passage_margin_m >= 0.0 && passage_margin_m <= clearance_margin_m, "MapViewConfig::passage_margin_m",
+               "in [0, clearance_margin_m]", passage_margin_m);
 }
 
 // ---- FrontierDynamicsMemory -------------------------------------------------------------------------

@@ -28,7 +28,10 @@ PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearc
     : view_(view), config_(config), start_(start) {
   config_.validate();
   const GridGeometry& g = view_.geometry();
-  cspace_ = fitMask(view_.blockedMask(), view_.config().safetyRadiusM());
+  cspace_ = fitMask(view_.blockedMask(), view_.config().passageRadiusM());
+  wide_ = view_.config().passageRadiusM() < view_.config().safetyRadiusM()
+              ? fitMask(view_.blockedMask(), view_.config().safetyRadiusM())
+              : cspace_;
   const std::size_t n = g.numCells();
   constexpr float kInf = std::numeric_limits<float>::infinity();
   cost_.assign(n, kInf);
@@ -107,8 +110,8 @@ double PathSearch::lengthTo(std::int32_t cell) const {
 bool PathSearch::lineOfSight(std::int32_t a, std::int32_t b) const {
   const GridGeometry& g = view_.geometry();
   const Point2 pa = g.cellCentre(a % g.size_x, a / g.size_x), pb = g.cellCentre(b % g.size_x, b / g.size_x);
-  const std::uint8_t* cs = cspace_.ptr<std::uint8_t>(0);
-  return traverseGrid(g, pa, pb, [&](int ix, int iy, double, double) { return cs[g.index(ix, iy)] != 0; });
+  const std::uint8_t* wide = wide_.ptr<std::uint8_t>(0);
+  return traverseGrid(g, pa, pb, [&](int ix, int iy, double, double) { return wide[g.index(ix, iy)] != 0; });
 }
 
 std::vector<Point2> PathSearch::pathTo(std::int32_t cell) const {

@@ -1,6 +1,7 @@
 // Footprint path search on scanned worlds: paths stay in the configuration space, are not shorter
 // than the straight line, unreachable cells give no path, a start within the margin of a wall is
-// recovered; frontier goals are reachable approach cells near their frontier.
+// recovered; frontier goals are reachable approach cells near their frontier; a doorway too narrow
+// for the safety disc is passed through its middle with the passage disc.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,3 +90,58 @@ TEST(PathSearch, FrontierGoalsAreReachableCellsNearTheirFrontier) {
 }
 
 }  // namespace
+
+// Two 4 m rooms joined through a 0.2 m wall by a 0.8 m doorway, scanned from both rooms and from
+// either side of the door: the smooth walls leave the safety disc (0.3 m) no room in the doorway,
+// the passage disc (0.22 m) a little.
+struct Doorway : ::testing::Test {
+  static constexpr double kDoorY = 3.0, kDoorWidthM = 0.8, kWallX = 4.5;
+  std::shared_ptr<const he::GroundTruthGrid> world =
+      paintWorld(9.0, 6.0, {{0.5, 1.0, 4.4, 5.0}, {4.6, 1.0, 8.5, 5.0},
+                            {4.3, kDoorY - 0.5 * kDoorWidthM, 4.7, kDoorY + 0.5 * kDoorWidthM}});
+  he::RealTimeHilbertMap map = scannedMap(*world, {{2.5, 3.0, 0.0}, {6.5, 3.0, 0.0}, {3.8, 3.0, 0.0}, {5.2, 3.0, 0.0}});
+  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
+};
+
+TEST_F(Doorway, PathsPassANarrowDoorwayThroughItsMiddleKeepingThePassageDisc) {
+  const he::PathSearch search(view, {2.5, 3.0});
+  const std::int32_t goal = search.cellOf({6.5, 3.0});
+  ASSERT_TRUE(search.reachable(goal));
+  const std::vector<he::Point2> path = search.pathTo(goal);
+  ASSERT_GE(path.size(), 3u);
+  const double passage = view.config().passageRadiusM();
+  constexpr double kSampleM = 0.02, kMiddleTolM = 0.1;
+  bool crossed = false;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double len = std::hypot(path[i].x_m - path[i - 1].x_m, path[i].y_m - path[i - 1].y_m);
+    for (double s = 0.0; s <= len; s += kSampleM) {
+      const double t = len > 0.0 ? s / len : 0.0;
+      const he::Point2 p{path[i - 1].x_m + t * (path[i].x_m - path[i - 1].x_m), path[i - 1].y_m + t * (path[i].y_m - path[i - 1].y_m)};
+      EXPECT_TRUE(view.isSafe(p, passage)) << "leg " << i << " at " << p.x_m << ", " << p.y_m;
+      if (std::abs(p.x_m - kWallX) < kSampleM) {
+        crossed = true;
+        EXPECT_NEAR(p.y_m, kDoorY, kMiddleTolM) << "through the doorway's middle";
+      }
+    }
+  }
+  EXPECT_TRUE(crossed);
+  // Shortcuts only where the safety disc fits: a leg longer than a cell diagonal lies in the wide space.
+  const he::GridGeometry& g = view.geometry();
+  for (std::size_t i = 2; i < path.size(); ++i) {
+    if (std::hypot(path[i].x_m - path[i - 1].x_m, path[i].y_m - path[i - 1].y_m) <= std::sqrt(2.0) * g.resolution_m + 1e-9) continue;
+    he::traverseGrid(g, path[i - 1], path[i], [&](int ix, int iy, double, double) {
+      EXPECT_NE(search.wideSpace().at<std::uint8_t>(iy, ix), 0) << "shortcut " << i << " cuts a narrow passage";
+    });
+  }
+}
+
+TEST_F(Doorway, WithoutThePassageMarginTheDoorwayIsClosed) {
+  he::MapViewConfig strict;
+  strict.passage_margin_m = strict.clearance_margin_m;
+  const he::MapView strict_view(map.map(), nullptr, strict);
+  const he::PathSearch search(strict_view, {2.5, 3.0});
+  EXPECT_FALSE(search.reachable(search.cellOf({6.5, 3.0})));
+  he::MapViewConfig bad;
+  bad.passage_margin_m = bad.clearance_margin_m + 0.01;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}

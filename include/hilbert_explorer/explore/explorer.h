@@ -46,7 +46,10 @@
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
 ///   is blacklisted (GoalBlacklist, `blacklist_radius_m`) and the robot replans. A new plan to the
 ///   same goal (within `blacklist_radius_m` of it) keeps the goal's progress clock: replanning
-///   does not count as progress.
+///   does not count as progress. Nor does switching: a goal keeps its clock and the closest
+///   distance reached while it was current at some time within the last `progress_timeout_s`, so
+///   a robot that swings between two goals (each choice undoing the other) blacklists them in
+///   turn instead of driving for ever.
 /// - A path is blocked when a point of it ahead of the robot lost its clearance (robot radius plus
 ///   half the margin) since it was planned; the leading stretch of a path that starts inside that
 ///   clearance (the robot within the margin of a wall or of a new obstacle: the path search plans
@@ -215,9 +218,17 @@ class Explorer {
   bool replan_now_ = false;
   bool finished_ = false;
   std::string stop_reason_;
-  std::optional<Point2> progress_goal_;  ///< the frontier goal whose progress is being timed
-  double goal_best_distance_m_ = 0.0;
-  double goal_progress_s_ = 0.0;
+  /// Progress towards one frontier goal: kept while the goal was current within the last
+  /// progress_timeout_s, so that switching between goals is not progress either.
+  struct GoalProgress {
+    Point2 goal;
+    double best_distance_m = 0.0;  ///< closest the robot came since the record began
+    double progress_s = 0.0;       ///< when it last came progress_min_m closer
+    double current_s = 0.0;        ///< when the goal was last the current plan's
+  };
+  /// The record of `goal` (within blacklist_radius_m), fresh or new, updated to `time_s`.
+  GoalProgress& progressOf(const Point2& goal, double distance_m, double time_s);
+  std::vector<GoalProgress> goal_progress_;
   int recoveries_in_a_row_ = 0;
   std::size_t total_recoveries_ = 0;
   std::size_t safety_stops_ = 0;

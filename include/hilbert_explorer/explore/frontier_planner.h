@@ -20,7 +20,12 @@
 /// A frontier planner keeps its goal until the robot arrives (the path ends), the goal's frontier
 /// is gone (no frontier cell within `vanished_radius_m` of the goal: it was explored on the way),
 /// the path is blocked, or `replan_period_s` has passed (explore_lite re-plans periodically: its
-/// launch file's planner_frequency 0.33 Hz; Yamauchi's only on arrival). It reports kFinished when
+/// launch file's planner_frequency 0.33 Hz; Yamauchi's only on arrival). A periodic re-plan that
+/// picks the same goal again (within `vanished_radius_m`) keeps the current path, as explore_lite
+/// sends move_base a goal only when it changed: a fresh path from each new position to a goal
+/// with two near-equal ways round an obstacle can take the other way each time (a robot swinging
+/// back and forth in front of a doorway that looks open from afar and closes near by, the
+/// blocked-path re-plan sending it round and the next periodic one back). It reports kFinished when
 /// no reachable frontier is left. Not moving towards the goal for a while (Explorer's progress
 /// timeout) blacklists it.
 

@@ -20,7 +20,10 @@
 /// ## Motion: unknown space is an obstacle
 /// The robot only drives through known-free space: `blocked` marks every cell that is not kFree,
 /// and a footprint pose is safe when a disc of radius robot_radius_m + clearance_margin_m around it
-/// overlaps no blocked cell (exact disc-square test, accelerated by a distance transform). Unknown
+/// overlaps no blocked cell (exact disc-square test, accelerated by a distance transform). Paths
+/// (path_search.h) may pass where only robot_radius_m + passage_margin_m is free, at a cost: the
+/// BHM's walls are smooth over a kernel's length (0.1-0.2 m each side), so a doorway of a metre
+/// can leave less than the full margin of free cells and would otherwise never be passed. Unknown
 /// space is transparent for the sensor models (that is where information is) but never for the
 /// robot: a 360-degree, 8 m laser sees the next metre long before the robot gets there, so this
 /// costs no coverage and it means no plan ever enters space nobody has looked at (move_base's
@@ -60,10 +63,15 @@ struct MapViewConfig {
   double wall_band_m = 0.2;         ///< in-between cells this close to an occupied one are kUncertain, >= 0
   double robot_radius_m = 0.2;      ///< the robot's disc footprint, > 0
   double clearance_margin_m = 0.1;  ///< kept free around the footprint when planning motion, >= 0
+  /// The least margin a path may keep, in a passage too narrow for clearance_margin_m (a doorway
+  /// the map's smooth walls make look narrower than it is), in [0, clearance_margin_m].
+  double passage_margin_m = 0.02;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// robot_radius_m + clearance_margin_m: the disc that must stay in free space.
   double safetyRadiusM() const { return robot_radius_m + clearance_margin_m; }
+  /// robot_radius_m + passage_margin_m: the disc a path's every point keeps in free space.
+  double passageRadiusM() const { return robot_radius_m + passage_margin_m; }
 };
 
 /// Decayed maximum of the fused map's frontier dynamics over the integrated scans (file comment).

@@ -1,10 +1,12 @@
 #pragma once
 /// \file path_search.h
 /// Shortest paths for the robot's footprint on a MapView: Dijkstra from the robot over the
-/// configuration space (the cells whose centre's safety disc, MapViewConfig::safetyRadiusM(), lies
-/// in known-free space: geometry/grid_mask.h fitMask of the view's blocked cells), 8-connected,
-/// with a mild cost for passing close to obstacles; paths come back as line-of-sight-shortened
-/// polylines that stay in the configuration space. Also the frontier goals every planner shares:
+/// configuration space (the cells whose centre's passage disc, MapViewConfig::passageRadiusM(),
+/// lies in known-free space: geometry/grid_mask.h fitMask of the view's blocked cells),
+/// 8-connected, with a cost for passing close to obstacles (so a path keeps to the middle of a
+/// narrow passage); paths come back as polylines shortened by line of sight where the full safety
+/// disc (MapViewConfig::safetyRadiusM()) fits all along the shortcut, and cell by cell where it
+/// does not (a shortcut never cuts a narrow passage's corner). Also the frontier goals every planner shares:
 /// for each frontier cluster, the reachable configuration-space cell within `approach_radius_m`
 /// of one of its cells that is cheapest to reach (frontier cells themselves lie next to unknown
 /// space, never in the configuration space).
@@ -60,15 +62,16 @@ class PathSearch {
   double lengthTo(std::int32_t cell) const;
   bool reachable(std::int32_t cell) const { return cell >= 0 && costTo(cell) < std::numeric_limits<double>::infinity(); }
   /// The polyline from the start position to the centre of `cell` (empty if unreachable),
-  /// shortened by line of sight through the configuration space.
+  /// shortened by line of sight where the safety disc fits (file comment).
   std::vector<Point2> pathTo(std::int32_t cell) const;
   /// One goal per frontier (same order as frontiers.frontiers; unreachable ones have cell -1).
   std::vector<FrontierGoal> frontierGoals(const FrontierSet& frontiers) const;
   /// The goal of one frontier: its reachable approach cell of least cost, or (with `toward`) the
   /// one nearest to that point (explore_lite sends the robot to the cluster's centroid).
   FrontierGoal approach(const Frontier& frontier, const Point2* toward = nullptr) const;
-  /// CV_8U 255 / 0: the configuration space.
+  /// CV_8U 255 / 0: the configuration space (passage disc), and where the safety disc fits.
   const cv::Mat& configurationSpace() const { return cspace_; }
+  const cv::Mat& wideSpace() const { return wide_; }
   /// View cell index of a point (-1 outside).
   std::int32_t cellOf(const Point2& p) const;
   const MapView& view() const { return view_; }
@@ -79,7 +82,7 @@ class PathSearch {
   PathSearchConfig config_;
   Point2 start_;
   std::int32_t start_cell_ = -1;
-  cv::Mat cspace_;
+  cv::Mat cspace_, wide_;
   std::vector<float> cost_, length_;
   std::vector<std::int32_t> parent_;
 };
