@@ -159,6 +159,8 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.explorer.new_obstacle_range_m; }));
   k.push_back(integer<int>("explorer.new_obstacle_min_beams", "... at least this many of them",
                            [](MissionConfig& c) -> int& { return c.explorer.new_obstacle_min_beams; }));
+  k.push_back(boolean("explorer.no_return_stops_at_known_walls", "a beam that did not return is not used through a known wall",
+                      [](MissionConfig& c) -> bool& { return c.explorer.no_return_stops_at_known_walls; }));
   k.push_back(dbl("explorer.blacklist_radius_m", "", [](MissionConfig& c) -> double& { return c.explorer.blacklist_radius_m; }));
   k.push_back(dbl("explorer.min_frontier_size_m", "smaller frontier clusters are ignored",
                   [](MissionConfig& c) -> double& { return c.explorer.frontiers.min_size_m; }));

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
 
 #include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/geometry/grid_traversal.h"
 
 namespace hilbert_explorer {
 namespace {
@@ -144,12 +146,15 @@ bool Explorer::addScan(const LaserScan& scan) {
   // The free points' stream key counts the stamp from the first scan (see the header); a driver
   // whose clock starts at 0 (Mission) needs no copy.
   if (!first_stamp_s_) first_stamp_s_ = scan.stamp_s;
+  const std::vector<std::size_t> through_walls = noReturnBeamsThroughKnownWalls(scan);
   TrainingData td;
-  if (*first_stamp_s_ == 0.0) {
+  if (*first_stamp_s_ == 0.0 && through_walls.empty()) {
     td = to_points_(scan);
   } else {
     LaserScan keyed = scan;
     keyed.stamp_s = scan.stamp_s - *first_stamp_s_;
+    for (const std::size_t i : through_walls) keyed.ranges_m[i] = std::numeric_limits<double>::quiet_NaN();
+    no_return_through_walls_ += through_walls.size();
     td = to_points_(keyed);
   }
   if (config_.footprint_free_radius_m > 0.0) {
@@ -190,6 +195,29 @@ bool Explorer::remainingPathBlocked(const Pose2& pose) const {
     if (!safe) return true;
   }
   return false;
+}
+
+std::vector<std::size_t> Explorer::noReturnBeamsThroughKnownWalls(const LaserScan& scan) const {
+  std::vector<std::size_t> out;
+  if (!view_ || !config_.no_return_stops_at_known_walls || !config_.map.training.free_space_from_no_return) return out;
+  // The free length ScanToTrainingData gives a no-return beam.
+  const double max_m = config_.map.training.max_range_m;
+  const double length_m = scan.range_max_m > 0.0 ? std::min(max_m, scan.range_max_m) : max_m;
+  const Pose2& T = scan.T_map_sensor;
+  const GridGeometry& g = view_->geometry();
+  const cv::Mat& classes = view_->classes();
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    if (!scan.isNoReturn(i) || !std::isfinite(scan.ranges_m[i])) continue;
+    const double a = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const Point2 end{T.x_m + length_m * std::cos(a), T.y_m + length_m * std::sin(a)};
+    bool wall = false;
+    traverseGrid(g, T.position(), end, [&](int ix, int iy, double, double) {
+      wall = classes.at<std::uint8_t>(iy, ix) == static_cast<std::uint8_t>(CellClass::kOccupied);
+      return !wall;
+    });
+    if (wall) out.push_back(i);
+  }
+  return out;
 }
 
 std::size_t Explorer::markNewObstacles(const LaserScan& scan) {
@@ -295,7 +323,9 @@ void Explorer::adopt(Plan plan, const Pose2& pose, double time_s) {
   // Replanning to the same goal, or back to a goal of the last progress_timeout_s, is not
   // progress: its clock runs on (else a robot that replans every cycle, e.g. because its path is
   // blocked each time, or that swings between two goals, would never blacklist them).
-  if (plan.goal) progressOf(*plan.goal, distance(pose.position(), *plan.goal), time_s);
+  // The distance to a goal is along the path: a path that leads round a wall first takes the
+  // robot away from the goal in a straight line, and that is progress too.
+  if (plan.goal) progressOf(*plan.goal, follower_->pathLengthM(), time_s);
   plan_ = std::move(plan);
 }
 
@@ -393,7 +423,8 @@ VelocityCommand Explorer::update(const Pose2& pose, double time_s) {
   }
   // Progress towards a frontier goal; blacklist it after the timeout.
   if (plan_->goal) {
-    const GoalProgress& g = progressOf(*plan_->goal, distance(pose.position(), *plan_->goal), time_s);
+    const double remaining_m = follower_ ? follower_->pathLengthM() - follower_->progressM() : distance(pose.position(), *plan_->goal);
+    const GoalProgress& g = progressOf(*plan_->goal, remaining_m, time_s);
     if (time_s - g.progress_s > config_.progress_timeout_s + kTieTimeS) {
       blacklist_.points.push_back(*plan_->goal);
       const Point2 goal = *plan_->goal;

@@ -18,6 +18,14 @@
 /// time) and its sub-microsecond rounding do not change the map: the ROS nodes and
 /// hilbert-explore build the same map from the same scans.
 ///
+/// **Beams that did not return** are free space up to the sensor's range (nothing was there), but
+/// a beam drops out on a wall too (a dark or glancing surface, the simulator's dropout): taken as
+/// free it clears a line through the wall and marks the room behind it free, never seen, so no
+/// frontier leads there. A no-return beam whose stretch crosses a cell the current view holds
+/// occupied is therefore not used (`no_return_stops_at_known_walls`; counted in
+/// noReturnBeamsDropped()); the walls the view does not know yet it cannot stop. O(cells along
+/// the no-return beams) per integrated scan.
+///
 /// **Something new in the way.** The map is slow to unlearn free space it has seen many times (an
 /// obstacle that appears there reads p ~ 0.5 for seconds, even with the robot's laser on it from
 /// 0.2 m), and between cycles the robot drives on the last cycle's view. So every scan is also
@@ -46,9 +54,11 @@
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
 ///   is blacklisted (GoalBlacklist, `blacklist_radius_m`) and the robot replans. A new plan to the
 ///   same goal (within `blacklist_radius_m` of it) keeps the goal's progress clock: replanning
-///   does not count as progress. Nor does switching: a goal keeps its clock and the closest
-///   distance reached while it was current at some time within the last `progress_timeout_s`, so
-///   a robot that swings between two goals (each choice undoing the other) blacklists them in
+///   does not count as progress. Progress is `progress_min_m` less path to go (the plan's
+///   remaining path length, not the straight-line distance: a path round a wall first leads away
+///   from its goal). Switching is not progress either: a goal keeps its clock and the shortest
+///   path to go it had while it was current at some time within the last `progress_timeout_s`,
+///   so a robot that swings between two goals (each choice undoing the other) blacklists them in
 ///   turn instead of driving for ever.
 /// - A path is blocked when a point of it ahead of the robot lost its clearance (robot radius plus
 ///   half the margin) since it was planned; the leading stretch of a path that starts inside that
@@ -109,6 +119,10 @@ class Explorer {
     int new_obstacle_min_beams = 3;         ///< >= 1: hits in free space that make a new obstacle
     double new_obstacle_min_interval_s = 0.25;  ///< >= 0: between two scans integrated for it
     double new_obstacle_memory_s = 10.0;    ///< > 0: a mark without a hit this long expires
+    /// A beam that did not return is free space up to the sensor's range, except when that
+    /// stretch crosses a wall the view already holds occupied: then the beam is not used (file
+    /// comment).
+    bool no_return_stops_at_known_walls = true;
     /// The defaults above; the map: 8 m range, free points every 0.5 m (one 8 m scan then reads
     /// free along every beam), no global bias.
     Config();
@@ -186,6 +200,8 @@ class Explorer {
   std::vector<Point2> obstacleMarks() const;
   /// Marks made so far (renewals not counted).
   std::size_t obstacleMarksMade() const { return marks_made_; }
+  /// No-return beams not used because they crossed a known wall (see the file comment).
+  std::size_t noReturnBeamsDropped() const { return no_return_through_walls_; }
   const ScanHealth& scanHealth() const { return health_; }
   const Planner& planner() const { return *planner_; }
   const Config& config() const { return config_; }
@@ -194,6 +210,8 @@ class Explorer {
   void runCycle(const Pose2& pose, double time_s);
   bool remainingPathBlocked(const Pose2& pose) const;
   std::size_t markNewObstacles(const LaserScan& scan);
+  /// The no-return beams whose free stretch would cross a cell the view holds occupied.
+  std::vector<std::size_t> noReturnBeamsThroughKnownWalls(const LaserScan& scan) const;
   std::optional<Plan> recoveryPlan(const PlanningContext& context) const;
   void adopt(Plan plan, const Pose2& pose, double time_s);
 
@@ -222,8 +240,8 @@ class Explorer {
   /// progress_timeout_s, so that switching between goals is not progress either.
   struct GoalProgress {
     Point2 goal;
-    double best_distance_m = 0.0;  ///< closest the robot came since the record began
-    double progress_s = 0.0;       ///< when it last came progress_min_m closer
+    double best_distance_m = 0.0;  ///< least path to go since the record began
+    double progress_s = 0.0;       ///< when that last shrank by progress_min_m
     double current_s = 0.0;        ///< when the goal was last the current plan's
   };
   /// The record of `goal` (within blacklist_radius_m), fresh or new, updated to `time_s`.
@@ -235,6 +253,7 @@ class Explorer {
   std::size_t paths_blocked_ = 0;
   std::size_t new_obstacle_scans_ = 0;
   std::size_t marks_made_ = 0;
+  std::size_t no_return_through_walls_ = 0;
   std::unordered_map<std::int64_t, double> marks_;  ///< fused-map cell key -> stamp of its last hit
   double last_new_obstacle_stamp_s_ = -1e300;
   ScanHealth health_;
