@@ -16,6 +16,7 @@ explore="$root/build/apps/hilbert-explore"
 [[ -x $bench && -x $explore ]] || { echo "bench_explore.sh: build first (scripts/demo.sh)" >&2; exit 1; }
 shared="$root/../shared/data/maps"
 out="$root/out/bench_explore"
+mkdir -p "$out"
 planners=pareto-mcts,nearest-frontier,explore-lite,greedy-info,mcts-entropy,mcts-weighted
 stages=("$@")
 [[ ${#stages[@]} -gt 0 ]] || stages=(dungeon noise ablation other images)
