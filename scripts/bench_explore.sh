@@ -26,12 +26,14 @@ for stage in "${stages[@]}"; do
     dungeon)
       need_shared
       "$bench" --maps "$shared/dungeon" --planners "$planners" --out "$out/dungeon" --title "dungeon, noise-free"
-      cat "$out/dungeon/table.md" ;;
+      cat "$out/dungeon/table.md"
+      "$root/scripts/explore_table.py" "$out/dungeon" ;;
     noise)
       need_shared
       "$bench" --maps "$shared/dungeon" --planners "$planners" --noise 0.03 --dropout 0.05 \
         --out "$out/dungeon_noise" --title "dungeon, 0.03 m noise, 5 % dropout"
-      cat "$out/dungeon_noise/table.md" ;;
+      cat "$out/dungeon_noise/table.md"
+      "$root/scripts/explore_table.py" "$out/dungeon_noise" ;;
     ablation)
       need_shared
       # HE_ABLATIONS: which ones (default both).
@@ -50,7 +52,7 @@ for stage in "${stages[@]}"; do
       run() {  # name image resolution start
         local start=()
         [[ -n $4 ]] && start=(--start "$4")
-        "$explore" --map "$shared/other/$2" --resolution "$3" "${start[@]}" --max-time 7200 --out "$out/other/$1" --quiet
+        "$explore" --map "$shared/other/$2" --resolution "$3" "${start[@]}" --max-time 7200 --out "$out/other/$1" --quiet >/dev/null
         /usr/bin/python3 - "$out/other/$1/summary.json" "$1" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
