@@ -1,7 +1,6 @@
 #include "hilbert_explorer/explore/explorer.h"
 
 #include <algorithm>
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -143,8 +142,9 @@ bool Explorer::addScan(const LaserScan& scan) {
   }
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuMs();
-  // The free points' stream key counts the stamp from the first scan (see the header); a driver
-  // whose clock starts at 0 (Mission) needs no copy.
+  // The free points' stream key counts the stamp from the first scan (see the header), and
+  // no-return beams through known walls are left out: a copy of the scan only when either
+  // changes it (a driver whose clock starts at 0, as Mission's, mostly needs none).
   if (!first_stamp_s_) first_stamp_s_ = scan.stamp_s;
   const std::vector<std::size_t> through_walls = noReturnBeamsThroughKnownWalls(scan);
   TrainingData td;
@@ -199,10 +199,8 @@ bool Explorer::remainingPathBlocked(const Pose2& pose) const {
 
 std::vector<std::size_t> Explorer::noReturnBeamsThroughKnownWalls(const LaserScan& scan) const {
   std::vector<std::size_t> out;
-  if (!view_ || !config_.no_return_stops_at_known_walls || !config_.map.training.free_space_from_no_return) return out;
-  // The free length ScanToTrainingData gives a no-return beam.
-  const double max_m = config_.map.training.max_range_m;
-  const double length_m = scan.range_max_m > 0.0 ? std::min(max_m, scan.range_max_m) : max_m;
+  if (!view_ || !config_.no_return_stops_at_known_walls || !to_points_.config().free_space_from_no_return) return out;
+  const double length_m = to_points_.noReturnFreeLengthM(scan);
   const Pose2& T = scan.T_map_sensor;
   const GridGeometry& g = view_->geometry();
   const cv::Mat& classes = view_->classes();

@@ -24,6 +24,11 @@ void ScanToTrainingData::Config::validate() const {
 
 ScanToTrainingData::ScanToTrainingData(const Config& config) : config_(config) { config_.validate(); }
 
+double ScanToTrainingData::noReturnFreeLengthM(const LaserScan& scan) const {
+  // Nothing was seen up to the sensor's own range either: free space ends there.
+  return scan.range_max_m > 0.0 ? std::min(config_.max_range_m, scan.range_max_m) : config_.max_range_m;
+}
+
 std::vector<UsableBeam> ScanToTrainingData::usableBeams(const LaserScan& scan, TrainingData* counts) const {
   if (!scan.no_return.empty() && scan.no_return.size() != scan.ranges_m.size()) {
     throw std::invalid_argument("LaserScan::no_return has " + std::to_string(scan.no_return.size()) +
@@ -50,10 +55,7 @@ std::vector<UsableBeam> ScanToTrainingData::usableBeams(const LaserScan& scan, T
       ++c.dropped_below_min;
       continue;
     }
-    // Nothing was seen up to the sensor's own range either: free space ends there.
-    const double free_length_m =
-        scan.range_max_m > 0.0 ? std::min(config_.max_range_m, scan.range_max_m) : config_.max_range_m;
-    const double length_m = no_return ? free_length_m : r;
+    const double length_m = no_return ? noReturnFreeLengthM(scan) : r;
     const double angle = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
     beams.push_back({{T.x_m, T.y_m},
                      {T.x_m + length_m * std::cos(angle), T.y_m + length_m * std::sin(angle)},

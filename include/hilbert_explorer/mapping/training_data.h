@@ -88,6 +88,10 @@ class ScanToTrainingData {
   /// same data.
   std::vector<UsableBeam> usableBeams(const LaserScan& scan, TrainingData* counts = nullptr) const;
 
+  /// How far a no-return beam of `scan` is free space: max_range_m, or the sensor's own
+  /// range_max_m when that is shorter (nothing was seen up to it either).
+  double noReturnFreeLengthM(const LaserScan& scan) const;
+
   const Config& config() const { return config_; }
 
  private:
