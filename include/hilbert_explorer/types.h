@@ -85,6 +85,10 @@ struct LaserScan {
     if (!no_return.empty()) return no_return[i] != 0;
     return range_max_m > 0.0 && ranges_m[i] >= range_max_m;
   }
+  /// Direction of beam i in the map frame, rad (not wrapped).
+  double beamAngleInMapRad(std::size_t i) const {
+    return T_map_sensor.theta_rad + angle_min_rad + static_cast<double>(i) * angle_increment_rad;
+  }
 };
 
 }  // namespace hilbert_explorer

@@ -206,7 +206,7 @@ std::vector<std::size_t> Explorer::noReturnBeamsThroughKnownWalls(const LaserSca
   const cv::Mat& classes = view_->classes();
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     if (!scan.isNoReturn(i) || !std::isfinite(scan.ranges_m[i])) continue;
-    const double a = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double a = scan.beamAngleInMapRad(i);
     const Point2 end{T.x_m + length_m * std::cos(a), T.y_m + length_m * std::sin(a)};
     bool wall = false;
     traverseGrid(g, T.position(), end, [&](int ix, int iy, double, double) {
@@ -229,7 +229,7 @@ std::size_t Explorer::markNewObstacles(const LaserScan& scan) {
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double r = scan.ranges_m[i];
     if (!std::isfinite(r) || r <= 0.0 || r > config_.new_obstacle_range_m || scan.isNoReturn(i)) continue;
-    const double a = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double a = scan.beamAngleInMapRad(i);
     const Point2 hit{T.x_m + r * std::cos(a), T.y_m + r * std::sin(a)};
     const auto cx = static_cast<std::int64_t>(std::floor(hit.x_m / res));
     const auto cy = static_cast<std::int64_t>(std::floor(hit.y_m / res));

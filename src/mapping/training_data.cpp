@@ -56,7 +56,7 @@ std::vector<UsableBeam> ScanToTrainingData::usableBeams(const LaserScan& scan, T
       continue;
     }
     const double length_m = no_return ? noReturnFreeLengthM(scan) : r;
-    const double angle = T.theta_rad + scan.angle_min_rad + static_cast<double>(i) * scan.angle_increment_rad;
+    const double angle = scan.beamAngleInMapRad(i);
     beams.push_back({{T.x_m, T.y_m},
                      {T.x_m + length_m * std::cos(angle), T.y_m + length_m * std::sin(angle)},
                      length_m,
