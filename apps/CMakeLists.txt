@@ -3,7 +3,7 @@
 file(GLOB HE_APPS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(he_apps_common STATIC ${HE_APPS_COMMON_SOURCES})
 target_include_directories(he_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(he_apps_common PUBLIC hilbert_explorer::hilbert_explorer nlohmann_json::nlohmann_json)
+target_link_libraries(he_apps_common PUBLIC hilbert_explorer::hilbert_explorer nlohmann_json::nlohmann_json CLI11::CLI11)
 he_set_warnings(he_apps_common)
 
 file(GLOB HE_APP_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -28,6 +28,7 @@
 #include "hilbert_explorer/io/image_file.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/version.h"
+#include "mission_options.h"
 #include "mission_report.h"
 
 namespace he = hilbert_explorer;
@@ -160,10 +161,11 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hilbert-bench ") + he::versionString());
   std::vector<std::string> maps;
   std::string planners = "pareto-mcts,nearest-frontier,explore-lite,greedy-info";
-  std::string out_dir, config_path, collect_dir, title = "hilbert-bench";
+  std::string out_dir, collect_dir, title = "hilbert-bench";
   std::size_t seeds = 1, jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::uint64_t first_seed = 1, iterations = 0;
-  double noise = 0.0, dropout = 0.0, max_time = 1800.0, coverage_target = 0.99, resolution = 0.1;
+  std::uint64_t first_seed = 1;
+  double resolution = 0.1;
+  he::MissionOptions mission_options;
   bool emit = false;
   app.add_option("--maps", maps, "map files (YAML or images) and/or folders of them");
   app.add_option("--planners", planners, "comma-separated planner names")->capture_default_str();
@@ -171,12 +173,8 @@ int run(int argc, char** argv) {
   app.add_option("--first-seed", first_seed, "")->capture_default_str();
   app.add_option("--out", out_dir, "output folder (results.csv, table.md, coverage.png, runs/)");
   app.add_option("--jobs", jobs, "runs in parallel (default: the number of cores)")->capture_default_str();
-  app.add_option("--config", config_path, "YAML settings for every run (hilbert-explore --print-config)");
-  app.add_option("--noise", noise, "laser range noise, standard deviation in m")->capture_default_str();
-  app.add_option("--dropout", dropout, "laser beam dropout probability")->capture_default_str();
-  app.add_option("--iterations", iterations, "tree planners: iterations per plan");
-  app.add_option("--max-time", max_time, "simulated seconds per run")->capture_default_str();
-  app.add_option("--coverage-target", coverage_target, "stop a run at this coverage")->capture_default_str();
+  // Every run's settings (apps/common/mission_options.h): a --config file, then the options given.
+  mission_options.add(app, he::MissionOptions::kRun | he::MissionOptions::kLaser);
   app.add_option("--resolution", resolution, "metres per pixel of bare images")->capture_default_str();
   app.add_option("--title", title, "title of the table and the plot")->capture_default_str();
   app.add_flag("--emit-jobs", emit, "print one hilbert-explore command per run instead of running them");
@@ -197,13 +195,7 @@ int run(int argc, char** argv) {
   const std::vector<std::string> map_files = mapFiles(maps);
   const std::vector<std::string> planner_names = splitList(planners);
   if (planner_names.empty()) throw std::invalid_argument("--planners is empty");
-  he::MissionConfig base;
-  if (!config_path.empty()) he::loadMissionConfigYaml(config_path, base);
-  base.sim.scanner.range_noise_stddev_m = noise;
-  base.sim.scanner.dropout_probability = dropout;
-  base.max_time_s = max_time;
-  base.coverage_target = coverage_target;
-  if (iterations > 0) base.planners.mcts.mcts.max_iterations = iterations;
+  const he::MissionConfig base = mission_options.config(app);
   for (const std::string& p : planner_names) he::makePlanner(p, base.planners, base.sim.robot.limits);  // names first
   base.validate();
 
@@ -214,10 +206,8 @@ int run(int argc, char** argv) {
       for (const std::string& p : planner_names) {
         for (std::uint64_t s = first_seed; s < first_seed + seeds; ++s) {
           std::cout << exe << " --map " << m << " --planner " << p << " --seed " << s << " --out "
-                    << (out / "runs" / runName(m, p, s)).string() << " --quiet --snapshot-every 0 --noise " << noise
-                    << " --dropout " << dropout << " --max-time " << max_time << " --coverage-target " << coverage_target
-                    << " --resolution " << resolution << (iterations ? " --iterations " + std::to_string(iterations) : "")
-                    << (config_path.empty() ? "" : " --config " + config_path) << "\n";
+                    << (out / "runs" / runName(m, p, s)).string() << " --quiet --snapshot-every 0 --resolution " << resolution
+                    << mission_options.forwardedArguments(app) << "\n";
         }
       }
     }
@@ -254,7 +244,8 @@ int run(int argc, char** argv) {
         c.seed = job.seed;
         he::Mission mission(worlds.at(job.map), c);
         const he::MissionResult r = mission.run();
-        const he::MissionInfo info{fs::path(job.map).stem().string(), job.map, noise, dropout};
+        const he::MissionInfo info{fs::path(job.map).stem().string(), job.map, base.sim.scanner.range_noise_stddev_m,
+                                   base.sim.scanner.dropout_probability};
         const fs::path dir = out / "runs" / runName(job.map, job.planner, job.seed);
         he::OutputFiles files;
         files.add((dir / "summary.json").string(), he::missionSummary(r, info, mission.config()).dump(2) + "\n");

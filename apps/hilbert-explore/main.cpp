@@ -28,30 +28,13 @@
 #include "hilbert_explorer/version.h"
 #include "hilbert_explorer/viz/exploration_figure.h"
 #include "hilbert_explorer/viz/map_pictures.h"
+#include "mission_options.h"
 #include "mission_report.h"
 
 namespace he = hilbert_explorer;
 namespace fs = std::filesystem;
 
 namespace {
-
-// "x,y[,theta]" -> pose; throws naming the option.
-he::Pose2 parsePose(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string field;
-  while (std::getline(ss, field, ',')) {
-    try {
-      std::size_t n = 0;
-      v.push_back(std::stod(field, &n));
-      if (n != field.size()) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--start must be 'x,y' or 'x,y,theta' in metres and radians (got '" + text + "')");
-    }
-  }
-  if (v.size() < 2 || v.size() > 3) throw std::invalid_argument("--start must be 'x,y' or 'x,y,theta' (got '" + text + "')");
-  return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
-}
 
 // The output folder must be creatable and writable before a long run starts (nothing is created
 // yet: outputs are written all or none at the end).
@@ -85,44 +68,18 @@ std::string stem(const std::string& path) { return fs::path(path).stem().string(
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-explore: explore a map with a simulated robot on the real-time Bayesian Hilbert map"};
   app.set_version_flag("--version", std::string("hilbert-explore ") + he::versionString());
-  std::string map_path, out_dir, config_path, start_text;
-  he::MissionConfig cfg;
-  double resolution = 0.1, noise = 0.0, dropout = 0.0;
+  std::string map_path, out_dir;
+  he::MissionOptions mission_options;
+  double resolution = 0.1;
   std::size_t snapshot_every = 25, video_every = 2;
   bool video = false, print_config = false, quiet = false;
   double wall_height = 2.0;
-  std::uint64_t iterations = 0;
-  std::string planner;
-  std::string planner_help = "planner: ";
-  for (const std::string& n : he::plannerNames()) planner_help += n + (n == he::plannerNames().back() ? "" : " | ");
   app.add_option("--map", map_path, "map: a map_server YAML, or an image (dungeon maps included)");
   app.add_option("--out", out_dir, "output folder");
-  app.add_option("--planner", planner, planner_help + " (default pareto-mcts)");
-  app.add_option("--seed", cfg.seed, "seed of the laser noise and the planner")->capture_default_str();
-  app.add_option("--max-steps", cfg.max_steps, "stop after this many 0.05 s steps (0: no limit)")->capture_default_str();
-  app.add_option("--max-time", cfg.max_time_s, "stop after this much simulated time, s")->capture_default_str();
-  app.add_option("--coverage-target", cfg.coverage_target, "stop at this ground-truth coverage")->capture_default_str();
-  app.add_option("--noise", noise, "laser range noise, standard deviation in m")->capture_default_str();
-  app.add_option("--dropout", dropout, "laser beam dropout probability")->capture_default_str();
-  // Faults between the simulator and the explorer (explore/faults.h, docs/explore.md#faults); set
-  // after --config is read, as every command-line value.
-  he::FaultConfig cli_faults;
-  app.add_option("--nan-ranges", cli_faults.nan_fraction, "fault: per beam, NaN or +inf instead of the range, probability");
-  app.add_option("--beam-count-change-every", cli_faults.beam_count_change_every,
-                 "fault: every N-th scan has half the beams (angle increment doubled)");
-  app.add_option("--late-scans", cli_faults.late_fraction, "fault: scans delivered one scan late (out of order), probability");
-  app.add_option("--pose-jitter", cli_faults.pose_jitter_m, "fault: localisation error told to the explorer, std dev per axis, m");
-  app.add_option("--heading-jitter", cli_faults.pose_jitter_rad, "fault: heading error told to the explorer, std dev, rad");
-  app.add_option("--jitter-correlation", cli_faults.pose_jitter_correlation_s,
-                 "fault: time constant of the pose error, s (0: a fresh error every step)");
-  app.add_option("--unmapped-obstacles", cli_faults.obstacle_count, "fault: obstacles that appear on the robot's path");
-  app.add_option("--obstacle-at", cli_faults.obstacle_first_s, "fault: simulated time the first obstacle may appear, s");
-  app.add_option("--obstacle-every", cli_faults.obstacle_every_s, "fault: time between two obstacles, s");
-  app.add_option("--obstacle-size", cli_faults.obstacle_size_m, "fault: side of an obstacle's square, m");
-  app.add_option("--iterations", iterations, "tree planners: iterations per plan (default 1000)");
-  app.add_option("--start", start_text, "start pose x,y[,theta] (default: the map's, else the documented default)");
+  // The mission's settings (apps/common/mission_options.h): a --config file first, then every
+  // option given on the command line over it.
+  mission_options.add(app, he::MissionOptions::kAll);
   app.add_option("--resolution", resolution, "metres per pixel of a bare image (a YAML gives its own)")->capture_default_str();
-  app.add_option("--config", config_path, "YAML settings file (see --print-config)");
   app.add_flag("--print-config", print_config, "print every setting with its value and exit");
   app.add_option("--snapshot-every", snapshot_every, "a snapshot picture every this many planning cycles (0: none)")
       ->capture_default_str();
@@ -135,23 +92,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  if (!config_path.empty()) he::loadMissionConfigYaml(config_path, cfg);
-  // Command-line values override the file.
-  if (!planner.empty()) cfg.planner = planner;
-  if (app.count("--noise")) cfg.sim.scanner.range_noise_stddev_m = noise;
-  if (app.count("--dropout")) cfg.sim.scanner.dropout_probability = dropout;
-  if (iterations > 0) cfg.planners.mcts.mcts.max_iterations = iterations;
-  if (app.count("--nan-ranges")) cfg.faults.nan_fraction = cli_faults.nan_fraction;
-  if (app.count("--beam-count-change-every")) cfg.faults.beam_count_change_every = cli_faults.beam_count_change_every;
-  if (app.count("--late-scans")) cfg.faults.late_fraction = cli_faults.late_fraction;
-  if (app.count("--pose-jitter")) cfg.faults.pose_jitter_m = cli_faults.pose_jitter_m;
-  if (app.count("--heading-jitter")) cfg.faults.pose_jitter_rad = cli_faults.pose_jitter_rad;
-  if (app.count("--jitter-correlation")) cfg.faults.pose_jitter_correlation_s = cli_faults.pose_jitter_correlation_s;
-  if (app.count("--unmapped-obstacles")) cfg.faults.obstacle_count = cli_faults.obstacle_count;
-  if (app.count("--obstacle-at")) cfg.faults.obstacle_first_s = cli_faults.obstacle_first_s;
-  if (app.count("--obstacle-every")) cfg.faults.obstacle_every_s = cli_faults.obstacle_every_s;
-  if (app.count("--obstacle-size")) cfg.faults.obstacle_size_m = cli_faults.obstacle_size_m;
-  if (!start_text.empty()) cfg.start = parsePose(start_text);
+  const he::MissionConfig cfg = mission_options.config(app);
   if (print_config) {
     std::cout << he::missionConfigYaml(cfg);
     return 0;

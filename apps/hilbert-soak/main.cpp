@@ -26,6 +26,7 @@
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/version.h"
+#include "mission_options.h"
 
 namespace he = hilbert_explorer;
 namespace fs = std::filesystem;
@@ -42,22 +43,6 @@ double residentMiB() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-he::Pose2 parsePose(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string field;
-  while (std::getline(ss, field, ',')) {
-    std::size_t n = 0;
-    try {
-      v.push_back(std::stod(field, &n));
-    } catch (const std::exception&) {
-      n = std::string::npos;
-    }
-    if (n != field.size()) throw std::invalid_argument("--start must be 'x,y' or 'x,y,theta' in metres and radians (got '" + text + "')");
-  }
-  if (v.size() < 2 || v.size() > 3) throw std::invalid_argument("--start must be 'x,y' or 'x,y,theta' (got '" + text + "')");
-  return {v[0], v[1], v.size() == 3 ? v[2] : 0.0};
-}
 
 // One planning cycle of the soak.
 struct CycleRow {
@@ -118,35 +103,30 @@ nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-soak: re-explore one map in one process until N scans; cycle time and memory, first vs last 10 %"};
   app.set_version_flag("--version", std::string("hilbert-soak ") + he::versionString());
-  std::string map_path, out_dir, config_path, start_text, planner;
-  he::MissionConfig cfg;
+  std::string map_path, out_dir;
+  he::MissionOptions mission_options;
   std::size_t scans_wanted = 100000;
   double max_wall_s = 0.0, resolution = 0.1;
-  std::uint64_t iterations = 0;
   bool quiet = false;
   app.add_option("--map", map_path, "map: a map_server YAML or an image");
   app.add_option("--out", out_dir, "output folder (soak.json, soak_cycles.csv, soak_rounds.csv)");
   app.add_option("--scans", scans_wanted, "stop once the simulator has taken this many scans, over all rounds")->capture_default_str();
   app.add_option("--max-wall", max_wall_s, "also stop after this much wall time, s (0: no limit); what was measured is written")
       ->capture_default_str();
-  app.add_option("--start", start_text, "start pose x,y[,theta] of every round (default: the map's, else the documented default)");
-  app.add_option("--planner", planner, "planner (default pareto-mcts)");
-  app.add_option("--seed", cfg.seed, "seed of round 0; round k uses seed + k")->capture_default_str();
-  app.add_option("--max-time", cfg.max_time_s, "simulated time limit of one round, s")->capture_default_str();
-  app.add_option("--coverage-target", cfg.coverage_target, "a round stops at this ground-truth coverage")->capture_default_str();
-  app.add_option("--iterations", iterations, "tree planners: iterations per plan (default 1000)");
+  // The mission's settings (apps/common/mission_options.h) for every round; the soak sets each
+  // round's step limit itself.
+  mission_options.add(app, he::MissionOptions::kRun | he::MissionOptions::kMission | he::MissionOptions::kLaser | he::MissionOptions::kFaults);
+  app.get_option("--seed")->description("seed of round 0; round k uses seed + k");
+  app.get_option("--max-time")->description("simulated time limit of one round, s");
+  app.get_option("--coverage-target")->description("a round stops at this ground-truth coverage");
   app.add_option("--resolution", resolution, "metres per pixel of a bare image")->capture_default_str();
-  app.add_option("--config", config_path, "YAML settings file (hilbert-explore --print-config)");
   app.add_flag("--quiet", quiet, "no line per round on stderr");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  if (!config_path.empty()) he::loadMissionConfigYaml(config_path, cfg);
-  if (!planner.empty()) cfg.planner = planner;
-  if (iterations > 0) cfg.planners.mcts.mcts.max_iterations = iterations;
-  if (!start_text.empty()) cfg.start = parsePose(start_text);
+  const he::MissionConfig cfg = mission_options.config(app);
   if (map_path.empty()) throw std::invalid_argument("--map is required (a map_server YAML or an image)");
   if (out_dir.empty()) throw std::invalid_argument("--out is required");
   if (scans_wanted == 0) throw std::invalid_argument("--scans must be >= 1");

@@ -44,8 +44,8 @@ class HilbertExploreCli : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  CliRun run(const std::string& args) const {
-    const std::string cmd = std::string(HE_APPS_BIN_DIR) + "/hilbert-explore " + args + " > " + (dir_ / "stdout.txt").string() +
+  CliRun run(const std::string& args, const std::string& program = "hilbert-explore") const {
+    const std::string cmd = std::string(HE_APPS_BIN_DIR) + "/" + program + " " + args + " > " + (dir_ / "stdout.txt").string() +
                             " 2> " + (dir_ / "stderr.txt").string();
     const int rc = std::system(cmd.c_str());
     return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
@@ -122,6 +122,44 @@ TEST_F(HilbertExploreCli, PrintConfigListsEverySetting) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("planner: explore-lite"), std::string::npos);
   EXPECT_NE(r.out.find("iterations: 1000"), std::string::npos);
+}
+
+// "Command-line values override the file" for every option, and an option not given keeps the
+// file's value: the mission options are laid over the --config file, not bound into the config
+// before it is read (which let a file's seed beat --seed).
+TEST_F(HilbertExploreCli, CommandLineOverridesTheConfigFileAndOnlyWhatIsGiven) {
+  const fs::path file = dir_ / "settings.yaml";
+  std::ofstream(file) << "seed: 7\nmax_time_s: 100\ncoverage_target: 0.5\nlaser:\n  range_noise_stddev_m: 0.02\n";
+  const auto settings = [&](const std::string& args, const std::string& program = "hilbert-explore") {
+    const CliRun r = run("--print-config --config " + file.string() + " " + args, program);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    he::MissionConfig c;
+    he::loadMissionConfigYamlString(r.out, "printed", c);
+    return c;
+  };
+  const he::MissionConfig from_file = settings("");
+  EXPECT_EQ(from_file.seed, 7u);
+  EXPECT_DOUBLE_EQ(from_file.max_time_s, 100.0);
+  EXPECT_DOUBLE_EQ(from_file.coverage_target, 0.5);
+  EXPECT_DOUBLE_EQ(from_file.sim.scanner.range_noise_stddev_m, 0.02);
+
+  const he::MissionConfig over = settings("--seed 3 --max-time 20 --noise 0.01 --pose-jitter 0.05");
+  EXPECT_EQ(over.seed, 3u);
+  EXPECT_DOUBLE_EQ(over.max_time_s, 20.0);
+  EXPECT_DOUBLE_EQ(over.sim.scanner.range_noise_stddev_m, 0.01);
+  EXPECT_DOUBLE_EQ(over.faults.pose_jitter_m, 0.05);
+  EXPECT_DOUBLE_EQ(over.coverage_target, 0.5);  // not given: the file's
+
+  // hilbert-bench hands each run exactly the options it was given, after the run's own seed.
+  const CliRun jobs = run("--maps " + rooms_ + " --planners nearest-frontier --out " + (dir_ / "bench").string() +
+                              " --config " + file.string() + " --noise 0.01 --emit-jobs",
+                          "hilbert-bench");
+  ASSERT_EQ(jobs.exit_code, 0) << jobs.err;
+  EXPECT_NE(jobs.out.find("--seed 1 "), std::string::npos) << jobs.out;
+  EXPECT_NE(jobs.out.find("--config " + file.string()), std::string::npos) << jobs.out;
+  EXPECT_NE(jobs.out.find("--noise 0.01"), std::string::npos) << jobs.out;
+  EXPECT_EQ(jobs.out.find("--max-time"), std::string::npos) << jobs.out;  // not given: the file decides
+  EXPECT_EQ(jobs.out.find("--dropout"), std::string::npos) << jobs.out;
 }
 
 }  // namespace
