@@ -32,6 +32,18 @@ constexpr double kTieLengthM = 1e-6;
 constexpr double kTieAngleRad = 1e-6;
 constexpr double kTieTimeS = 1e-6;
 
+// The grids the explorer puts its inputs on (see "Same measurements, same run" in the header).
+constexpr double kPoseGridPerM = 1e9;    // 1 nm
+constexpr double kAngleGridPerRad = 1e9;  // 1 nrad
+constexpr double kTimeGridPerS = 1e6;    // 1 us
+double onGrid(double v, double per_unit) { return std::isfinite(v) ? std::round(v * per_unit) / per_unit : v; }
+// float32 and back: what a sensor_msgs/LaserScan carries (non-finite values stay as they are).
+double asFloat32(double v) { return std::isfinite(v) ? static_cast<double>(static_cast<float>(v)) : v; }
+Pose2 onGrid(const Pose2& p) {
+  return {onGrid(p.x_m, kPoseGridPerM), onGrid(p.y_m, kPoseGridPerM),
+          std::isfinite(p.theta_rad) ? onGrid(wrapAngle(p.theta_rad), kAngleGridPerRad) : p.theta_rad};
+}
+
 // Points every `step_m` along a polyline from arc length s0 to s1.
 std::vector<Point2> samplePath(const std::vector<Point2>& path, double s0, double s1, double step_m) {
   std::vector<Point2> out;
@@ -93,16 +105,31 @@ Explorer::Explorer(const Config& config, std::unique_ptr<Planner> planner)
   blacklist_.radius_m = config_.blacklist_radius_m;
 }
 
-bool Explorer::addScan(const LaserScan& scan) {
+double Explorer::onClock(double time_s) {
+  if (!clock_origin_s_) clock_origin_s_ = time_s;
+  return onGrid(time_s - *clock_origin_s_, kTimeGridPerS);
+}
+
+bool Explorer::addScan(const LaserScan& measured) {
+  const Pose2& pose = measured.T_map_sensor;
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.theta_rad)) {
+    throw std::invalid_argument("Explorer::addScan: sensor pose " + std::to_string(pose.x_m) + ", " + std::to_string(pose.y_m) +
+                                ", " + std::to_string(pose.theta_rad) + " is not finite");
+  }
+  if (!measured.no_return.empty() && measured.no_return.size() != measured.ranges_m.size()) {
+    throw std::invalid_argument("Explorer::addScan: LaserScan::no_return has " + std::to_string(measured.no_return.size()) +
+                                " flags for " + std::to_string(measured.ranges_m.size()) + " ranges");
+  }
+  // The scan on the explorer's grids (header: "Same measurements, same run").
+  LaserScan scan = measured;
+  scan.T_map_sensor = onGrid(pose);
+  scan.angle_min_rad = asFloat32(scan.angle_min_rad);
+  scan.angle_increment_rad = asFloat32(scan.angle_increment_rad);
+  scan.range_min_m = asFloat32(scan.range_min_m);
+  scan.range_max_m = asFloat32(scan.range_max_m);
+  for (double& r : scan.ranges_m) r = asFloat32(r);
+  scan.stamp_s = onClock(scan.stamp_s);
   const Pose2& s = scan.T_map_sensor;
-  if (!std::isfinite(s.x_m) || !std::isfinite(s.y_m) || !std::isfinite(s.theta_rad)) {
-    throw std::invalid_argument("Explorer::addScan: sensor pose " + std::to_string(s.x_m) + ", " + std::to_string(s.y_m) +
-                                ", " + std::to_string(s.theta_rad) + " is not finite");
-  }
-  if (!scan.no_return.empty() && scan.no_return.size() != scan.ranges_m.size()) {
-    throw std::invalid_argument("Explorer::addScan: LaserScan::no_return has " + std::to_string(scan.no_return.size()) +
-                                " flags for " + std::to_string(scan.ranges_m.size()) + " ranges");
-  }
   ++scans_received_;
   // What the scan looks like (faults.h): counted for every scan, integrated or not.
   if (health_.scans == 0) {
@@ -142,21 +169,12 @@ bool Explorer::addScan(const LaserScan& scan) {
   }
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuMs();
-  // The free points' stream key counts the stamp from the first scan (see the header), and
-  // no-return beams through known walls are left out: a copy of the scan only when either
-  // changes it (a driver whose clock starts at 0, as Mission's, mostly needs none).
-  if (!first_stamp_s_) first_stamp_s_ = scan.stamp_s;
+  // No-return beams through known walls are left out (the free points' stream key is the stamp
+  // on the explorer's clock, so the driver's clock origin does not change the map).
   const std::vector<std::size_t> through_walls = noReturnBeamsThroughKnownWalls(scan);
-  TrainingData td;
-  if (*first_stamp_s_ == 0.0 && through_walls.empty()) {
-    td = to_points_(scan);
-  } else {
-    LaserScan keyed = scan;
-    keyed.stamp_s = scan.stamp_s - *first_stamp_s_;
-    for (const std::size_t i : through_walls) keyed.ranges_m[i] = std::numeric_limits<double>::quiet_NaN();
-    no_return_through_walls_ += through_walls.size();
-    td = to_points_(keyed);
-  }
+  for (const std::size_t i : through_walls) scan.ranges_m[i] = std::numeric_limits<double>::quiet_NaN();
+  no_return_through_walls_ += through_walls.size();
+  TrainingData td = to_points_(scan);
   if (config_.footprint_free_radius_m > 0.0) {
     // Centre, a ring at half the radius and one at the radius: spaced within a kernel radius.
     const double r = config_.footprint_free_radius_m;
@@ -404,8 +422,11 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
   cycles_.push_back(st);
 }
 
-VelocityCommand Explorer::update(const Pose2& pose, double time_s) {
+VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_time_s) {
   if (finished_) return {};
+  // On the explorer's grids (header: "Same measurements, same run").
+  const Pose2 pose = onGrid(measured_pose);
+  const double time_s = onClock(measured_time_s);
   bool due = !plan_ || replan_now_ || time_s - last_cycle_s_ >= config_.check_period_s - kTieTimeS;
   if (plan_ && follower_) {
     if (follower_->done()) due = true;

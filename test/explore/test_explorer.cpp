@@ -1,13 +1,17 @@
 // The explorer loop's sensor handling (explorer.h): a beam that did not return is free space up
 // to the sensor's range, except through a wall the view already knows; two rooms apart behind a
-// wall, the second must stay unknown when dropped-out beams from the first cross the wall.
+// wall, the second must stay unknown when dropped-out beams from the first cross the wall. The
+// same measurements in another driver's representation (ROS: float32 ranges, tf quaternions,
+// nanosecond stamps from another clock origin) give the same run, bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/explore/explorer.h"
+#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/explore/planners.h"
+#include "hilbert_explorer/sim/simulation.h"
 
 namespace he = hilbert_explorer;
 using he::explore_test::paintWorld;
@@ -52,6 +56,68 @@ TEST_F(TwoRoomsBehindAWall, DroppedOutBeamsDoNotClearTheRoomBehindAKnownWall) {
   const double p_free = pBehindTheWallAfterADroppedOutScan(false, &none);
   EXPECT_EQ(none, 0u);
   EXPECT_LT(p_free, he::MapViewConfig().free_max_p);
+}
+
+// What the ROS nodes hand the explorer for what the simulator measured: a sensor_msgs/LaserScan's
+// float32 ranges and angles, a heading through a tf quaternion, stamps in whole nanoseconds on a
+// clock that started long ago.
+constexpr double kRosClockOriginS = 1.7e9;  // Unix time of late 2023: stamps carry ~0.2 us of rounding
+double rosStamp(double t_s) {
+  const double ns = std::round((kRosClockOriginS + t_s) * 1e9);
+  return ns * 1e-9;
+}
+he::Pose2 throughQuaternion(const he::Pose2& p) {
+  const double z = std::sin(0.5 * p.theta_rad), w = std::cos(0.5 * p.theta_rad);
+  return {p.x_m, p.y_m, he::wrapAngle(std::atan2(2.0 * w * z, 1.0 - 2.0 * z * z))};
+}
+he::LaserScan asRosScan(const he::LaserScan& s) {
+  he::LaserScan r = s;
+  r.T_map_sensor = throughQuaternion(s.T_map_sensor);
+  r.angle_min_rad = static_cast<float>(s.angle_min_rad);
+  r.angle_increment_rad = static_cast<float>(s.angle_increment_rad);
+  for (double& v : r.ranges_m) v = static_cast<float>(v);
+  r.stamp_s = rosStamp(s.stamp_s);
+  return r;
+}
+
+// Two explorers on one simulated robot: one fed the simulator's doubles from time 0 (as Mission
+// does), the other the same measurements as ROS carries them. Every command must be the same bits;
+// without the explorer's input grids the first turn already differs in the last digits, and a
+// mission's tail amplifies that into another path (docs/benchmarks.md, "ROS package").
+TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) {
+  const auto world = paintWorld(12.0, 8.0, {{0.5, 0.5, 5.8, 7.5}, {6.2, 0.5, 11.5, 7.5}, {5.7, 3.5, 6.3, 4.5}});
+  he::MissionConfig mc;
+  mc.sim.scanner.range_noise_stddev_m = 0.03;  // ranges with every digit used
+  mc.sim.scanner.seed = 7;
+  mc.planners.mcts.mcts.max_iterations = 300;
+  mc = he::fitExplorerToRobot(mc);
+  const auto explorer = [&] {
+    return he::Explorer(mc.explorer, he::makePlanner("pareto-mcts", mc.planners, mc.explorer.limits));
+  };
+  he::Explorer sim_driven = explorer(), ros_driven = explorer();
+  he::Simulation sim(world, he::Pose2{2.0, 4.0, 0.3}, mc.sim);
+  const auto deliver = [&](const he::LaserScan& scan) {
+    EXPECT_EQ(sim_driven.addScan(scan), ros_driven.addScan(asRosScan(scan)));
+  };
+  deliver(sim.scan());
+  std::size_t moving = 0;
+  for (int step = 0; step < 600 && !sim_driven.finished(); ++step) {  // both rooms, through the doorway: about 10 s
+    const he::VelocityCommand a = sim_driven.update(sim.pose(), sim.timeS());
+    const he::VelocityCommand b = ros_driven.update(throughQuaternion(sim.pose()), rosStamp(sim.timeS()));
+    ASSERT_EQ(a.v_mps, b.v_mps) << "step " << step;
+    ASSERT_EQ(a.omega_radps, b.omega_radps) << "step " << step;
+    moving += a.v_mps != 0.0 ? 1 : 0;
+    const he::Simulation::StepResult r = sim.step(a);
+    if (r.scan) deliver(*r.scan);
+  }
+  EXPECT_GT(moving, 100u);  // the robot drove: the commands compared were not all zero
+  EXPECT_TRUE(sim_driven.finished() && ros_driven.finished());
+  EXPECT_EQ(sim_driven.stopReason(), ros_driven.stopReason());
+  EXPECT_EQ(sim_driven.cycles().size(), ros_driven.cycles().size());
+  EXPECT_EQ(sim_driven.scansIntegrated(), ros_driven.scansIntegrated());
+  const he::Point2 probe{8.0, 4.0};  // in the second room: seen, and the same bits
+  EXPECT_LT(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, he::MapViewConfig().free_max_p);
+  EXPECT_EQ(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, ros_driven.map().map().at(probe.x_m, probe.y_m).p_occupied);
 }
 
 }  // namespace

@@ -409,7 +409,9 @@ TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {
   for (const auto& k : cases) {
     const char* planner = k.planner;
     he::MissionConfig c = missionConfig(planner);
-    c.coverage_target = kObstacleCoverageGoal;
+    // To the explorer's own end, not the other missions' goal: an obstacle that appears late
+    // then still has time to be seen before the run ends (kLearnObstacleS).
+    c.coverage_target = 1.0;
     c.planners.mcts.mcts.max_iterations = kObstacleIterations;
     c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans, so the same obstacles
     c.faults.obstacle_count = 3;
@@ -419,7 +421,9 @@ TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {
     c.faults.obstacle_ahead_m = k.ahead_m;
     he::Mission mission(rooms(), c);
     const he::MissionResult r = mission.run();
-    expectExplored(r, std::string("obstacles, ") + planner, kObstacleCoverageGoal);
+    EXPECT_EQ(r.collisions, 0u) << planner;
+    EXPECT_GE(r.final_coverage, kObstacleCoverageGoal) << planner << ": stopped by " << r.stop_reason;
+    EXPECT_EQ(r.stop_reason, "no_frontiers") << planner << ": the explorer's own end";
     ASSERT_GE(r.faults.obstacles.size(), k.min_obstacles) << planner;
     EXPECT_EQ(mission.sim().obstacleCount(), r.faults.obstacles.size());
     EXPECT_GE(r.paths_blocked, 1u) << planner << ": an obstacle on the path must make the explorer replan";

@@ -13,10 +13,8 @@
 /// there): free points on a disc of `footprint_free_radius_m` (0: none). Without them the BHM has
 /// no data within half a free-point spacing of the sensor and the robot would stand in unknown
 /// space. Integrated scans also update the frontier-dynamics memory (map_view.h).
-/// The free points' random offsets are keyed on the scan's pose and its stamp since the first scan
-/// (training_data.h), so that the driver's clock origin (simulated time from 0, ROS time, Unix
-/// time) and its sub-microsecond rounding do not change the map: the ROS nodes and
-/// hilbert-explore build the same map from the same scans.
+/// The free points' random offsets are keyed on the scan's pose and its stamp on the explorer's
+/// clock (training_data.h; see below).
 ///
 /// **Beams that did not return** are free space up to the sensor's range (nothing was there), but
 /// a beam drops out on a wall too (a dark or glancing surface, the simulator's dropout): taken as
@@ -37,6 +35,17 @@
 /// see them. A scan that makes at least `new_obstacle_min_beams` new marks is integrated whatever
 /// the travel rule says and a cycle runs at the next control step (at most once per
 /// `new_obstacle_min_interval_s` of scan stamps). O(beams) per scan.
+///
+/// ## Same measurements, same run, whatever the driver
+/// Every input is first put on fixed grids: ranges and beam angles to float32 (what a
+/// sensor_msgs/LaserScan carries), poses to 1 nm and 1 nrad (the heading wrapped to (-pi, pi]),
+/// times to 1 us on the explorer's clock, which counts from its first input (scan or update).
+/// Drivers that carry the same measurements in other representations (the simulator's doubles
+/// from time 0; ROS's float32 ranges, tf quaternions and nanosecond stamps from any origin) then
+/// hand the explorer bit-identical values, and get the same map, plans and commands: the ROS
+/// nodes in lockstep and hilbert-explore drive the same trajectory. Far below any sensor's
+/// resolution; the copy costs O(beams) per scan. Times the explorer reports (CycleStats::time_s,
+/// ScanHealth::max_lateness_s) are on its clock.
 ///
 /// ## Per control step: update(T_map_base, time)
 /// A planning cycle runs when there is no plan, when the plan's committed part is done (receding
@@ -132,7 +141,7 @@ class Explorer {
 
   /// What one planning cycle did and cost (milliseconds of wall time, steady clock).
   struct CycleStats {
-    double time_s = 0.0;         ///< the driver's time of the cycle
+    double time_s = 0.0;         ///< on the explorer's clock: seconds since its first input
     std::size_t scans = 0;       ///< scans integrated since the previous cycle
     double map_ms = 0.0;         ///< their map updates
     double view_ms = 0.0;        ///< map view + frontiers
@@ -207,6 +216,8 @@ class Explorer {
   const Config& config() const { return config_; }
 
  private:
+  /// A driver's time on the explorer's clock: seconds since the first input, on a 1 us grid.
+  double onClock(double time_s);
   void runCycle(const Pose2& pose, double time_s);
   bool remainingPathBlocked(const Pose2& pose) const;
   std::size_t markNewObstacles(const LaserScan& scan);
@@ -227,7 +238,7 @@ class Explorer {
   GoalBlacklist blacklist_;
   std::vector<CycleStats> cycles_;
   std::optional<Pose2> last_integrated_;
-  std::optional<double> first_stamp_s_;  ///< the first scan's stamp: the origin of the scans' stream keys
+  std::optional<double> clock_origin_s_;  ///< the first input's time: the origin of the explorer's clock
   double map_ms_since_cycle_ = 0.0;
   double map_cpu_ms_since_cycle_ = 0.0;
   std::size_t scans_since_cycle_ = 0;
