@@ -3,9 +3,16 @@
 // per planning cycle the explorer's cycle time, the wall time per scan and the process's resident
 // memory. A leak or a cost that creeps up over a long run shows as the last 10 % of the scans
 // being slower or bigger than the first 10 %; the program prints the two side by side and writes
-// them all or none. Exit code 1 on bad input (one line on stderr), 2 if the robot ever collided.
+// them all or none. With --round-scans at a tenth of --scans, the first and the last 10 % are the
+// first and the last round, each the same stretch of an exploration from the start: a
+// phase-matched comparison (an exploration's map and cycle cost grow within a round, so windows at
+// different points of their rounds would differ without any leak). After each round the allocator
+// gives its free memory back to the system (malloc_trim), so that the resident size measures what
+// the process still holds, not the cache of the largest round so far.
+// Exit code 1 on bad input (one line on stderr), 2 if the robot ever collided.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -105,12 +112,14 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hilbert-soak ") + he::versionString());
   std::string map_path, out_dir;
   he::MissionOptions mission_options;
-  std::size_t scans_wanted = 100000;
+  std::size_t scans_wanted = 100000, round_scans = 0;
   double max_wall_s = 0.0, resolution = 0.1;
   bool quiet = false;
   app.add_option("--map", map_path, "map: a map_server YAML or an image");
   app.add_option("--out", out_dir, "output folder (soak.json, soak_cycles.csv, soak_rounds.csv)");
   app.add_option("--scans", scans_wanted, "stop once the simulator has taken this many scans, over all rounds")->capture_default_str();
+  app.add_option("--round-scans", round_scans, "a round ends after this many scans (0: when its exploration ends)")
+      ->capture_default_str();
   app.add_option("--max-wall", max_wall_s, "also stop after this much wall time, s (0: no limit); what was measured is written")
       ->capture_default_str();
   // The mission's settings (apps/common/mission_options.h) for every round; the soak sets each
@@ -150,7 +159,10 @@ int run(int argc, char** argv) {
   while (scans_total < scans_wanted && !out_of_time) {
     he::MissionConfig c = cfg;
     c.seed = cfg.seed + rounds.size();
-    c.max_steps = static_cast<std::size_t>(std::ceil(static_cast<double>(scans_wanted - scans_total) * steps_per_scan));
+    const std::size_t left = scans_wanted - scans_total;
+    const std::size_t this_round = round_scans > 0 ? std::min(left, round_scans) : left;
+    // The step at which the simulator takes the round's last scan (scans at steps 0, k, 2k, ...).
+    c.max_steps = static_cast<std::size_t>(std::ceil(static_cast<double>(this_round - 1) * steps_per_scan)) + 1;
     RoundRow round;
     round.round = rounds.size();
     round.seed = c.seed;
@@ -193,6 +205,7 @@ int run(int argc, char** argv) {
       }
     }
     round.wall_s = std::chrono::duration<double>(Clock::now() - round0).count();
+    malloc_trim(0);
     round.rss_after_mib = residentMiB();
     scans_total += round.scans;
     collisions += round.collisions;
@@ -211,6 +224,7 @@ int run(int argc, char** argv) {
   j["planner"] = cfg.planner;
   j["seed"] = cfg.seed;
   j["scans_wanted"] = scans_wanted;
+  j["round_scans"] = round_scans;
   j["scans"] = scans_total;
   j["stopped_by"] = out_of_time ? "max_wall" : "scans";
   j["rounds"] = rounds.size();
