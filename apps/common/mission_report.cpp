@@ -85,6 +85,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["scans_integrated"] = r.scans_integrated;
   j["safety_interventions"] = r.safety_stops;
   j["recoveries"] = r.recoveries;
+  j["approaches"] = r.approaches;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
   j["coverage_target"] = config.coverage_target;
@@ -142,6 +143,7 @@ nlohmann::json faultsSummary(const MissionResult& r, const MissionConfig& config
                {"new_obstacle_scans", r.new_obstacle_scans},
                {"safety_interventions", r.safety_stops},
                {"recoveries", r.recoveries},
+               {"approaches", r.approaches},
                {"blacklisted_goals", r.blacklisted_goals},
                {"collisions", r.collisions},
                {"min_clearance_m", r.min_clearance_m}};

@@ -10,6 +10,8 @@
 #include "hilbert_explorer/config_check.h"
 #include "hilbert_explorer/geometry/grid_traversal.h"
 
+#include <opencv2/imgproc.hpp>
+
 namespace hilbert_explorer {
 namespace {
 
@@ -90,6 +92,7 @@ void Explorer::Config::validate() const {
   requirePositive("Explorer::Config::blacklist_radius_m", blacklist_radius_m);
   requirePositive("Explorer::Config::recovery_radius_m", recovery_radius_m);
   requireField(max_recoveries >= 1, "Explorer::Config::max_recoveries", ">= 1", max_recoveries);
+  requirePositive("Explorer::Config::approach_min_gain_m", approach_min_gain_m);
   requireNonNegative("Explorer::Config::new_obstacle_range_m", new_obstacle_range_m);
   requireField(new_obstacle_min_beams >= 1, "Explorer::Config::new_obstacle_min_beams", ">= 1", new_obstacle_min_beams);
   requireNonNegative("Explorer::Config::new_obstacle_min_interval_s", new_obstacle_min_interval_s);
@@ -306,6 +309,43 @@ std::optional<Plan> Explorer::recoveryPlan(const PlanningContext& context) const
   return plan;
 }
 
+std::optional<Plan> Explorer::approachPlan(const PlanningContext& context) const {
+  // The reachable cell nearest to a frontier cell (not blacklisted), when it is nearer than the
+  // robot by at least approach_min_gain_m: one distance transform from the frontier cells.
+  const PathSearch& paths = context.paths();
+  if (!paths.hasStart() || !frontiers_) return std::nullopt;
+  const GridGeometry& g = context.view().geometry();
+  cv::Mat not_frontier(g.size_y, g.size_x, CV_8U, cv::Scalar(255));
+  bool any = false;
+  for (const Frontier& f : frontiers_->frontiers) {
+    for (const std::int32_t c : f.cells) {
+      const int ix = c % g.size_x, iy = c / g.size_x;
+      if (context.blacklist().contains(g.cellCentre(ix, iy))) continue;
+      not_frontier.at<std::uint8_t>(iy, ix) = 0;
+      any = true;
+    }
+  }
+  if (!any) return std::nullopt;
+  cv::Mat cells_to_frontier;
+  cv::distanceTransform(not_frontier, cells_to_frontier, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const std::int32_t robot_cell = paths.cellOf(context.robot().position());
+  if (robot_cell < 0) return std::nullopt;
+  const float* d = cells_to_frontier.ptr<float>(0);
+  std::int32_t best = -1;
+  for (std::int32_t c = 0; c < static_cast<std::int32_t>(g.numCells()); ++c) {
+    if (!paths.reachable(c)) continue;
+    if (best < 0 || d[c] < d[best] || (d[c] == d[best] && paths.lengthTo(c) < paths.lengthTo(best))) best = c;
+  }
+  if (best < 0) return std::nullopt;
+  const double gain_m = (d[robot_cell] - d[best]) * g.resolution_m;
+  if (gain_m < config_.approach_min_gain_m) return std::nullopt;
+  Plan plan;
+  plan.path = paths.pathTo(best);
+  if (plan.path.size() < 2) return std::nullopt;
+  plan.mode = "approach";
+  return plan;
+}
+
 Explorer::GoalProgress& Explorer::progressOf(const Point2& goal, double distance_m, double time_s) {
   // Forget the goals not current within the timeout (a goal chosen again later starts afresh).
   goal_progress_.erase(std::remove_if(goal_progress_.begin(), goal_progress_.end(),
@@ -391,6 +431,18 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
       // (noise, a pose error, a new obstacle's marks beside it): move and look again a few times
       // before calling the exploration done.
       const bool unreachable_frontiers = !frontiers_->frontiers.empty();
+      if (unreachable_frontiers && !blocked && recoveries_in_a_row_ < config_.max_recoveries) {
+        // First, as close to them as the view lets the robot go: the next scans see them from
+        // nearer (a doorway a pose error narrowed, a wedge of free space seen through a gap).
+        if (std::optional<Plan> near = approachPlan(context)) {
+          ++recoveries_in_a_row_;
+          ++total_recoveries_;
+          ++approaches_;
+          st.decision = "approach";
+          adopt(std::move(*near), pose, time_s);
+          break;
+        }
+      }
       if (!context.paths().hasStart() || blocked || unreachable_frontiers) {
         std::optional<Plan> rec = recoveryPlan(context);
         if (rec && recoveries_in_a_row_ < config_.max_recoveries) {

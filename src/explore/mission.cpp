@@ -207,6 +207,7 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   result_.cycles = explorer_.cycles();
   result_.safety_stops = explorer_.safetyStops();
   result_.recoveries = explorer_.recoveries();
+  result_.approaches = explorer_.approaches();
   result_.blacklisted_goals = explorer_.blacklist().points.size();
   result_.paths_blocked = explorer_.pathsBlocked();
   result_.new_obstacle_scans = explorer_.newObstacleScans();

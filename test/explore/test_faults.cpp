@@ -395,6 +395,24 @@ TEST(FaultyMission, PoseJitterWithinTheClearanceMargin) {
   }
 }
 
+TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
+  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seeds 1 and 5 the
+  // nearest-frontier planner once ended in a room at 68 % ("no_frontiers" after its 10 recovery
+  // moves): the last frontier lay at the narrow end of a wedge of free space seen through a gap,
+  // with no configuration-space cell within the approach radius. Approach moves take the robot as
+  // near as the view allows, and the next scans open the wedge.
+  for (const std::uint64_t seed : {1u, 5u}) {
+    he::MissionConfig c = missionConfig("nearest-frontier", seed);
+    c.faults.pose_jitter_m = 0.02;
+    c.faults.pose_jitter_rad = 0.01;
+    c.faults.pose_jitter_correlation_s = 2.0;
+    const he::MissionResult r = he::Mission(rooms(), c).run();
+    expectExplored(r, "drifting pose jitter, nearest frontier, seed " + std::to_string(seed));
+    EXPECT_GE(r.approaches, 1u) << "seed " << seed;
+    EXPECT_LE(r.approaches, r.recoveries) << "seed " << seed;
+  }
+}
+
 TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {
   // The rooms map is small and its corridors narrow: a 0.3 m square, 0.8 m ahead, is placed only
   // where it leaves a way round, so how many of the three appear in a 20 - 30 s mission depends on
@@ -434,8 +452,10 @@ TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {
       EXPECT_TRUE(mission.sim().world().isSolid(mission.sim().world().geometry().cellX(o.centre.x_m),
                                                 mission.sim().world().geometry().cellY(o.centre.y_m)));
       // The explorer's map has it, once the robot had time to see it: an occupied cell within
-      // the square. (One that appeared in the last seconds of the run may not be learned yet.)
-      if (r.time_s - o.time_s < kLearnObstacleS) continue;
+      // the square. Not one that appeared in the last seconds of the run, nor one that appeared
+      // after 90 %, in the exploration's end phase (approach and recovery moves, standing still
+      // between them: the map integrates scans as the robot moves).
+      if (r.time_s - o.time_s < kLearnObstacleS || !r.time_s_90 || o.time_s > *r.time_s_90) continue;
       ++learned;
       double p_max = 0.0;
       for (double dy = -0.5 * o.size_m; dy <= 0.5 * o.size_m + 1e-9; dy += 0.05) {

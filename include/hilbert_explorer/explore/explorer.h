@@ -78,8 +78,12 @@
 ///   with nothing planned: a recovery move to the clearest reachable cell within
 ///   `recovery_radius_m`; after `max_recoveries` in a row the explorer stops ("stuck").
 /// - The planner reports nothing reachable left while the view still has frontiers (a doorway the
-///   map closed for a moment: noise, a pose error, a new obstacle beside it): recovery moves as
-///   above, up to `max_recoveries` in a row, each followed by a fresh look.
+///   map closed for a moment: noise, a pose error, a new obstacle beside it; a wedge of free space
+///   seen through a gap, too narrow near its frontier for the robot): first an approach move, the
+///   path to the reachable cell nearest to a frontier cell that is not blacklisted, when that is
+///   at least `approach_min_gain_m` nearer than the robot is (the next scans see the frontier
+///   from there; one distance transform, O(view cells)); else recovery moves as above. Up to
+///   `max_recoveries` of either in a row, each followed by a fresh look.
 /// - The planner reports nothing reachable left (and those retries are used up): the explorer
 ///   stops ("no_frontiers").
 ///
@@ -124,6 +128,9 @@ class Explorer {
     double blacklist_radius_m = 0.75;       ///< > 0
     double recovery_radius_m = 1.0;         ///< > 0
     int max_recoveries = 10;                ///< >= 1
+    /// An approach move (file comment, "Never stuck") must bring the robot at least this much
+    /// nearer to the unreachable frontiers, m; > 0.
+    double approach_min_gain_m = 0.3;
     double new_obstacle_range_m = 2.0;      ///< >= 0: hits this close are checked against the view (0: never)
     int new_obstacle_min_beams = 3;         ///< >= 1: hits in free space that make a new obstacle
     double new_obstacle_min_interval_s = 0.25;  ///< >= 0: between two scans integrated for it
@@ -199,6 +206,8 @@ class Explorer {
   /// Steps the safety check slowed, turned or stopped the robot.
   std::size_t safetyStops() const { return safety_stops_; }
   std::size_t recoveries() const { return total_recoveries_; }
+  /// Of those, approach moves towards frontiers no path reached.
+  std::size_t approaches() const { return approaches_; }
   /// Cycles that found the remaining path of the plan blocked (a new obstacle, or the map changed
   /// under it) and replanned.
   std::size_t pathsBlocked() const { return paths_blocked_; }
@@ -224,6 +233,8 @@ class Explorer {
   /// The no-return beams whose free stretch would cross a cell the view holds occupied.
   std::vector<std::size_t> noReturnBeamsThroughKnownWalls(const LaserScan& scan) const;
   std::optional<Plan> recoveryPlan(const PlanningContext& context) const;
+  /// Towards frontiers no path reaches: see "Never stuck" in the file comment.
+  std::optional<Plan> approachPlan(const PlanningContext& context) const;
   void adopt(Plan plan, const Pose2& pose, double time_s);
 
   Config config_;
@@ -260,6 +271,7 @@ class Explorer {
   std::vector<GoalProgress> goal_progress_;
   int recoveries_in_a_row_ = 0;
   std::size_t total_recoveries_ = 0;
+  std::size_t approaches_ = 0;
   std::size_t safety_stops_ = 0;
   std::size_t paths_blocked_ = 0;
   std::size_t new_obstacle_scans_ = 0;
