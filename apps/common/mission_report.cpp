@@ -86,6 +86,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["safety_interventions"] = r.safety_stops;
   j["recoveries"] = r.recoveries;
   j["approaches"] = r.approaches;
+  j["hit_stops"] = r.hit_stops;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
   j["coverage_target"] = config.coverage_target;
@@ -144,6 +145,7 @@ nlohmann::json faultsSummary(const MissionResult& r, const MissionConfig& config
                {"safety_interventions", r.safety_stops},
                {"recoveries", r.recoveries},
                {"approaches", r.approaches},
+               {"hit_stops", r.hit_stops},
                {"blacklisted_goals", r.blacklisted_goals},
                {"collisions", r.collisions},
                {"min_clearance_m", r.min_clearance_m}};

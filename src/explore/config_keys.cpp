@@ -153,6 +153,10 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("explorer.check_period_s", "a planning cycle at least this often",
                   [](MissionConfig& c) -> double& { return c.explorer.check_period_s; }));
   k.push_back(dbl("explorer.safety_lookahead_s", "", [](MissionConfig& c) -> double& { return c.explorer.safety_lookahead_s; }));
+  k.push_back(dbl("explorer.hit_safety_range_m", "raw scan hits this close are checked on the look-ahead arc (0: none)",
+                  [](MissionConfig& c) -> double& { return c.explorer.hit_safety_range_m; }));
+  k.push_back(dbl("explorer.hit_safety_margin_m", "kept between the robot's disc and a hit",
+                  [](MissionConfig& c) -> double& { return c.explorer.hit_safety_margin_m; }));
   k.push_back(dbl("explorer.progress_timeout_s", "blacklist a goal after this long without progress",
                   [](MissionConfig& c) -> double& { return c.explorer.progress_timeout_s; }));
   k.push_back(dbl("explorer.new_obstacle_range_m", "scan hits this close in free space make a cycle now (0: never)",
@@ -161,6 +165,10 @@ std::vector<ConfigKey> makeKeys() {
                            [](MissionConfig& c) -> int& { return c.explorer.new_obstacle_min_beams; }));
   k.push_back(boolean("explorer.no_return_stops_at_known_walls", "a beam that did not return is not used through a known wall",
                       [](MissionConfig& c) -> bool& { return c.explorer.no_return_stops_at_known_walls; }));
+  k.push_back(integer<int>("explorer.max_recoveries", "recovery and approach moves in a row before the explorer stops",
+                           [](MissionConfig& c) -> int& { return c.explorer.max_recoveries; }));
+  k.push_back(dbl("explorer.approach_min_gain_m", "an approach move must bring unreachable frontiers this much nearer",
+                  [](MissionConfig& c) -> double& { return c.explorer.approach_min_gain_m; }));
   k.push_back(dbl("explorer.blacklist_radius_m", "", [](MissionConfig& c) -> double& { return c.explorer.blacklist_radius_m; }));
   k.push_back(dbl("explorer.min_frontier_size_m", "smaller frontier clusters are ignored",
                   [](MissionConfig& c) -> double& { return c.explorer.frontiers.min_size_m; }));

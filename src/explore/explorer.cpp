@@ -87,6 +87,8 @@ void Explorer::Config::validate() const {
   requireNonNegative("Explorer::Config::footprint_free_radius_m", footprint_free_radius_m);
   requirePositive("Explorer::Config::check_period_s", check_period_s);
   requireNonNegative("Explorer::Config::safety_lookahead_s", safety_lookahead_s);
+  requireNonNegative("Explorer::Config::hit_safety_range_m", hit_safety_range_m);
+  requireNonNegative("Explorer::Config::hit_safety_margin_m", hit_safety_margin_m);
   requirePositive("Explorer::Config::progress_timeout_s", progress_timeout_s);
   requirePositive("Explorer::Config::progress_min_m", progress_min_m);
   requirePositive("Explorer::Config::blacklist_radius_m", blacklist_radius_m);
@@ -154,7 +156,19 @@ bool Explorer::addScan(const LaserScan& measured) {
     ++health_.scans_out_of_order;
     health_.max_lateness_s = std::max(health_.max_lateness_s, newest_stamp_s_ - scan.stamp_s);
   }
+  const bool newest = scan.stamp_s >= newest_stamp_s_;
   newest_stamp_s_ = std::max(newest_stamp_s_, scan.stamp_s);
+  if (newest && config_.hit_safety_range_m > 0.0) {
+    // The raw hits near the sensor, for the safety check (a late scan's are not the newest).
+    previous_safety_hits_.swap(safety_hits_);
+    safety_hits_.clear();
+    for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+      const double r = scan.ranges_m[i];
+      if (!std::isfinite(r) || r <= 0.0 || r > config_.hit_safety_range_m || scan.isNoReturn(i)) continue;
+      const double a = scan.beamAngleInMapRad(i);
+      safety_hits_.push_back({s.x_m + r * std::cos(a), s.y_m + r * std::sin(a)});
+    }
+  }
   const std::size_t new_marks = markNewObstacles(scan);
   bool out_of_turn = false;
   if (new_marks >= static_cast<std::size_t>(config_.new_obstacle_min_beams) &&
@@ -277,6 +291,37 @@ std::vector<Point2> Explorer::obstacleMarks() const {
     out.push_back({(static_cast<double>(cx) + 0.5) * res, (static_cast<double>(cy) + 0.5) * res});
   }
   return out;
+}
+
+std::vector<Point2> Explorer::hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
+  std::vector<Point2> out;
+  if (config_.safety_lookahead_s <= 0.0) return out;
+  const double reach = config_.view.robot_radius_m + config_.hit_safety_margin_m;
+  constexpr int kSamples = 5;  // along the look-ahead arc: 0.08 s apart at the default 0.4 s
+  for (const std::vector<Point2>* hits : {&safety_hits_, &previous_safety_hits_}) {
+    for (const Point2& h : *hits) {
+      const double now = distance(pose.position(), h);
+      for (int k = 1; k <= kSamples; ++k) {
+        const Pose2 q = integrateUnicycle(pose, v_mps, omega_radps, config_.safety_lookahead_s * k / kSamples);
+        const double d = distance(q.position(), h);
+        if (d < reach && d < now) {
+          out.push_back(h);
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void Explorer::markHits(const std::vector<Point2>& hits) {
+  const double res = config_.map.map.resolution_m;
+  for (const Point2& hit : hits) {
+    const auto cx = static_cast<std::int64_t>(std::floor(hit.x_m / res));
+    const auto cy = static_cast<std::int64_t>(std::floor(hit.y_m / res));
+    const std::int64_t key = static_cast<std::int64_t>(static_cast<std::uint64_t>(cx) << 32) ^ (cy & 0xffffffffLL);
+    if (marks_.emplace(key, newest_stamp_s_).second) ++marks_made_;
+  }
 }
 
 std::optional<Plan> Explorer::recoveryPlan(const PlanningContext& context) const {
@@ -514,14 +559,31 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   // same turn slower, then turning on the spot towards the path (always safe for a disc: the
   // follower's arc can swing wide when the robot faces away from its path); if even the slowest
   // arc is unsafe, stop and replan.
+  std::vector<Point2> in_the_way;
+  // A robot already within its radius of blocked view cells (a map update moved a wall band onto
+  // it, or it squeezed past something the map does not hold) may still move away from them.
+  const double clear_now_m = view_->clearanceM(pose.position());
+  const bool inside = !view_->isSafe(pose.position(), config_.view.robot_radius_m);
   for (const double scale : {1.0, 0.5, 0.25}) {
     const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.safety_lookahead_s);
-    if (view_->isSafe(ahead.position(), config_.view.robot_radius_m)) {
-      if (scale < 1.0) ++safety_stops_;
-      return {scale * cmd.v_mps, cmd.omega_radps};
+    const bool away = inside && view_->clearanceM(ahead.position()) > clear_now_m;
+    if (!away && !view_->isSafe(ahead.position(), config_.view.robot_radius_m)) continue;
+    std::vector<Point2> hits = hitsInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps);
+    if (!hits.empty()) {
+      if (in_the_way.empty()) in_the_way = std::move(hits);
+      continue;
     }
+    if (scale < 1.0) ++safety_stops_;
+    if (!in_the_way.empty()) ++hit_stops_;
+    return {scale * cmd.v_mps, cmd.omega_radps};
   }
   ++safety_stops_;
+  if (!in_the_way.empty()) {
+    // Something the map does not hold is in the way: into the view, and plan round it.
+    ++hit_stops_;
+    markHits(in_the_way);
+    replan_now_ = true;
+  }
   if (cmd.omega_radps != 0.0) return {0.0, std::copysign(config_.limits.max_angular_speed_radps, cmd.omega_radps)};
   replan_now_ = true;
   return {};

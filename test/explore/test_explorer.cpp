@@ -2,7 +2,8 @@
 // to the sensor's range, except through a wall the view already knows; two rooms apart behind a
 // wall, the second must stay unknown when dropped-out beams from the first cross the wall. The
 // same measurements in another driver's representation (ROS: float32 ranges, tf quaternions,
-// nanosecond stamps from another clock origin) give the same run, bit for bit.
+// nanosecond stamps from another clock origin) give the same run, bit for bit. Specks smaller
+// than the map's kernel are not driven into.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,8 @@
 #include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/explore/planners.h"
 #include "hilbert_explorer/sim/simulation.h"
+#include "test_support.h"
+#include "hilbert_explorer/io/map_loader.h"
 
 namespace he = hilbert_explorer;
 using he::explore_test::paintWorld;
@@ -118,6 +121,32 @@ TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) 
   const he::Point2 probe{8.0, 4.0};  // in the second room: seen, and the same bits
   EXPECT_LT(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, he::MapViewConfig().free_max_p);
   EXPECT_EQ(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, ros_driven.map().map().at(probe.x_m, probe.y_m).p_occupied);
+}
+
+// Single-cell specks (0.1 m: a chair leg; willow's floor plan has many) are smaller than the
+// map's kernel: the BHM smooths them away and the view holds their cells free. On willow from
+// (20, 30) with seed 4 the robot drove into one at 53 s; the raw-hit check keeps it off.
+TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
+  const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
+  HE_SKIP_UNLESS_SHARED_DATA(path);
+  he::MapImageOptions image;
+  image.resolution_m = 0.1;  // the MANIFEST's
+  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
+  const auto mission = [&](bool check) {
+    he::MissionConfig c;
+    c.seed = 4;
+    c.start = he::Pose2{20.0, 30.0, 0.0};
+    c.max_time_s = 60.0;
+    c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans on a loaded machine
+    if (!check) c.explorer.hit_safety_range_m = 0.0;
+    return he::Mission(world, c).run();
+  };
+  const he::MissionResult without = mission(false);
+  EXPECT_GE(without.collisions, 1u) << "the speck the check is for";
+  const he::MissionResult with = mission(true);
+  EXPECT_EQ(with.collisions, 0u);
+  EXPECT_GE(with.hit_stops, 1u);
+  EXPECT_GT(with.path_m, 0.8 * without.path_m) << "stopped for the speck, not for good";
 }
 
 }  // namespace

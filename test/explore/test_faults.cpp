@@ -396,21 +396,29 @@ TEST(FaultyMission, PoseJitterWithinTheClearanceMargin) {
 }
 
 TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
-  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seeds 1 and 5 the
-  // nearest-frontier planner once ended in a room at 68 % ("no_frontiers" after its 10 recovery
-  // moves): the last frontier lay at the narrow end of a wedge of free space seen through a gap,
-  // with no configuration-space cell within the approach radius. Approach moves take the robot as
-  // near as the view allows, and the next scans open the wedge.
-  for (const std::uint64_t seed : {1u, 5u}) {
+  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seed 1 the
+  // nearest-frontier planner ends in a room at 68 % ("no_frontiers" after its 10 recovery moves)
+  // unless it may make approach moves: the last frontier lay at the narrow end of a wedge of free
+  // space seen through a gap, with no configuration-space cell within the approach radius.
+  // Approach moves take the robot as near as the view allows and the next scans open the wedge.
+  const auto mission = [](std::uint64_t seed, bool approach) {
     he::MissionConfig c = missionConfig("nearest-frontier", seed);
     c.faults.pose_jitter_m = 0.02;
     c.faults.pose_jitter_rad = 0.01;
     c.faults.pose_jitter_correlation_s = 2.0;
-    const he::MissionResult r = he::Mission(rooms(), c).run();
-    expectExplored(r, "drifting pose jitter, nearest frontier, seed " + std::to_string(seed));
-    EXPECT_GE(r.approaches, 1u) << "seed " << seed;
-    EXPECT_LE(r.approaches, r.recoveries) << "seed " << seed;
-  }
+    if (!approach) c.explorer.approach_min_gain_m = 1e9;
+    return he::Mission(rooms(), c).run();
+  };
+  const he::MissionResult with = mission(1, true);
+  expectExplored(with, "drifting pose jitter, nearest frontier, seed 1");
+  EXPECT_GE(with.approaches, 1u);
+  EXPECT_LE(with.approaches, with.recoveries);
+  const he::MissionResult without = mission(1, false);
+  EXPECT_EQ(without.approaches, 0u);
+  EXPECT_LT(without.final_coverage, kCoverageGoal) << "the trap the approach moves get out of";
+  EXPECT_EQ(without.stop_reason, "no_frontiers");
+  EXPECT_EQ(without.collisions, 0u);
+  expectExplored(mission(5, true), "drifting pose jitter, nearest frontier, seed 5");
 }
 
 TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {

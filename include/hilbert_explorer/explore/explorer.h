@@ -57,7 +57,14 @@
 /// safety check looks `safety_lookahead_s` ahead along its arc: if the robot's disc (without the
 /// planning margin) would leave known-free space, the same turn is tried at half and a quarter of
 /// the speed, then turning on the spot (always safe for a disc); a straight command that is unsafe
-/// even slowly stops the robot and the next step replans.
+/// even slowly stops the robot and the next step replans. A robot whose disc already overlaps
+/// blocked view cells may take an arc that ends farther from them (else it could only turn).
+/// The same look-ahead also checks the raw laser hits of the last two scans within
+/// `hit_safety_range_m` of the sensor: an arc that brings the disc within `hit_safety_margin_m` of
+/// a hit (nearer than it is now) is unsafe whatever the view says. The continuous map smooths
+/// away what is smaller than its kernel (a chair leg, a single-cell speck of a floor plan), and the
+/// view would drive the robot into it; a hit that stops the robot so becomes an obstacle mark
+/// (below), so the next cycle plans round it. O(hits x 5 arc samples) per step.
 ///
 /// ## Never stuck
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
@@ -123,6 +130,8 @@ class Explorer {
     double footprint_free_radius_m = 0.2;   ///< >= 0; the robot radius by default
     double check_period_s = 1.0;            ///< > 0
     double safety_lookahead_s = 0.4;        ///< >= 0 (0: no look-ahead check)
+    double hit_safety_range_m = 1.0;        ///< >= 0: scan hits this close to the sensor are checked (0: none)
+    double hit_safety_margin_m = 0.03;      ///< >= 0: kept between the robot's disc and a hit
     double progress_timeout_s = 30.0;       ///< > 0
     double progress_min_m = 0.25;           ///< > 0: getting this much closer to the goal is progress
     double blacklist_radius_m = 0.75;       ///< > 0
@@ -206,6 +215,8 @@ class Explorer {
   /// Steps the safety check slowed, turned or stopped the robot.
   std::size_t safetyStops() const { return safety_stops_; }
   std::size_t recoveries() const { return total_recoveries_; }
+  /// Steps the raw-hit check (file comment) slowed, turned or stopped the robot.
+  std::size_t hitStops() const { return hit_stops_; }
   /// Of those, approach moves towards frontiers no path reached.
   std::size_t approaches() const { return approaches_; }
   /// Cycles that found the remaining path of the plan blocked (a new obstacle, or the map changed
@@ -233,6 +244,11 @@ class Explorer {
   /// The no-return beams whose free stretch would cross a cell the view holds occupied.
   std::vector<std::size_t> noReturnBeamsThroughKnownWalls(const LaserScan& scan) const;
   std::optional<Plan> recoveryPlan(const PlanningContext& context) const;
+  /// The hits (of safety_hits_) that the unicycle arc from `pose` brings within the robot's disc
+  /// plus hit_safety_margin_m, nearer than they are now; empty when the arc is clear of them.
+  std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
+  /// Makes obstacle marks of `hits` (see markNewObstacles), stamped at the newest scan.
+  void markHits(const std::vector<Point2>& hits);
   /// Towards frontiers no path reaches: see "Never stuck" in the file comment.
   std::optional<Plan> approachPlan(const PlanningContext& context) const;
   void adopt(Plan plan, const Pose2& pose, double time_s);
@@ -272,6 +288,9 @@ class Explorer {
   int recoveries_in_a_row_ = 0;
   std::size_t total_recoveries_ = 0;
   std::size_t approaches_ = 0;
+  /// Hits within hit_safety_range_m of the sensor, of the newest and the one before.
+  std::vector<Point2> safety_hits_, previous_safety_hits_;
+  std::size_t hit_stops_ = 0;
   std::size_t safety_stops_ = 0;
   std::size_t paths_blocked_ = 0;
   std::size_t new_obstacle_scans_ = 0;
