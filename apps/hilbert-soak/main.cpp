@@ -58,6 +58,7 @@ struct CycleRow {
   std::size_t scans_total = 0;  // scans the simulator took so far, over all rounds
   std::size_t scans = 0;        // since the previous cycle (or the round's start)
   double cycle_ms = 0.0;        // the explorer's map + view + plan time of the cycle
+  double cycle_cpu_ms = 0.0;    // the same in thread CPU time: what the load of other processes leaves out
   double wall_ms = 0.0;         // wall time since the previous cycle: simulation, scans, cycle
   double rss_mib = 0.0;
 };
@@ -87,13 +88,14 @@ double median(std::vector<double> v) {
 
 // Medians over the cycles whose cumulative scan count lies in (lo, hi] of all scans.
 nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
-  std::vector<double> cycle_ms, wall_ms_per_scan, rss;
+  std::vector<double> cycle_ms, cycle_cpu_ms, wall_ms_per_scan, rss;
   double rss_max = 0.0;
   std::size_t scans = 0;
   for (const CycleRow& r : rows) {
     const double s = static_cast<double>(r.scans_total);
     if (s <= lo || s > hi) continue;
     cycle_ms.push_back(r.cycle_ms);
+    cycle_cpu_ms.push_back(r.cycle_cpu_ms);
     if (r.scans > 0) wall_ms_per_scan.push_back(r.wall_ms / static_cast<double>(r.scans));
     rss.push_back(r.rss_mib);
     rss_max = std::max(rss_max, r.rss_mib);
@@ -102,6 +104,7 @@ nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
   return {{"cycles", cycle_ms.size()},
           {"scans", scans},
           {"cycle_ms_median", median(cycle_ms)},
+          {"cycle_cpu_ms_median", median(cycle_cpu_ms)},
           {"wall_ms_per_scan_median", median(wall_ms_per_scan)},
           {"rss_mib_median", median(rss)},
           {"rss_mib_max", rss_max}};
@@ -179,6 +182,7 @@ int run(int argc, char** argv) {
         row.scans = m.sim().scanCount() - last_scans;
         row.scans_total = scans_total + m.sim().scanCount();
         row.cycle_ms = m.explorer().cycles().back().totalMs();
+        row.cycle_cpu_ms = m.explorer().cycles().back().cpu_ms;
         row.wall_ms = std::chrono::duration<double, std::milli>(now - last).count();
         row.rss_mib = residentMiB();
         round.rss_peak_mib = std::max(round.rss_peak_mib, row.rss_mib);
@@ -245,9 +249,9 @@ int run(int argc, char** argv) {
                << r.wall_s << ',' << r.collisions << ',' << r.rss_peak_mib << ',' << r.rss_after_mib << ',' << r.stop_reason << '\n';
   }
   j["per_round"] = per_round;
-  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,wall_ms,rss_mib\n";
+  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,cycle_cpu_ms,wall_ms,rss_mib\n";
   for (const CycleRow& r : cycles) {
-    cycles_csv << r.round << ',' << r.sim_time_s << ',' << r.scans_total << ',' << r.scans << ',' << r.cycle_ms << ',' << r.wall_ms
+    cycles_csv << r.round << ',' << r.sim_time_s << ',' << r.scans_total << ',' << r.scans << ',' << r.cycle_ms << ',' << r.cycle_cpu_ms << ',' << r.wall_ms
                << ',' << r.rss_mib << '\n';
   }
   he::OutputFiles outputs;
@@ -265,7 +269,7 @@ int run(int argc, char** argv) {
   for (const char* k : {"cycles", "scans"}) {
     std::printf("%-26s %14zu %14zu\n", k, a[k].get<std::size_t>(), b[k].get<std::size_t>());
   }
-  for (const char* k : {"cycle_ms_median", "wall_ms_per_scan_median", "rss_mib_median", "rss_mib_max"}) {
+  for (const char* k : {"cycle_ms_median", "cycle_cpu_ms_median", "wall_ms_per_scan_median", "rss_mib_median", "rss_mib_max"}) {
     std::printf("%-26s %14.2f %14.2f\n", k, a[k].get<double>(), b[k].get<double>());
   }
   return collisions > 0 ? 2 : 0;
