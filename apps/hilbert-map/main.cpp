@@ -14,6 +14,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,7 @@ int run(int argc, char** argv) {
   bool baselines = false, skip_malformed = false;
   std::string no_return = "free", free_points = "shifted";
   std::string hinges_mode = "hull";
+  std::string dump_test_path;
   std::string holdout_points = "random";
   he::HeldOutPoints::Config held_cfg;
   double map_res = 0.1;
@@ -117,6 +119,8 @@ int run(int argc, char** argv) {
   app.add_option("--min-range", tdc.min_range_m, "minimum beam range, m")->capture_default_str();
   app.add_option("--free-spacing", tdc.free_sample_spacing_m, "one free training point per this much beam, m")
       ->capture_default_str();
+  app.add_option("--dump-test-points", dump_test_path,
+                 "write the held-out points as CSV: x,y,label,p_bhm,variance_bhm,p_fused,distance to the beam's end (m)");
   app.add_option("--free-points", free_points,
                  "where a beam's free training points lie: 'shifted' (even comb, random offset per beam) or "
                  "'stratified' (strata centres)")
@@ -208,6 +212,7 @@ int run(int argc, char** argv) {
 
     std::vector<double> t_points_ms, t_update_ms, t_grid_ms, t_octo_ms, t_rt_ms, t_select_ms, t_repredict_ms;
     std::vector<he::LabelledPoint> test_points;
+    std::vector<double> test_end_distance_m;  // of each test point to its beam's end
     std::size_t train_points = 0, dropped = 0, cg_iters = 0, cg_capped = 0, mapped = 0;
     he::ProgressBar bar("mapping", n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -215,6 +220,17 @@ int run(int argc, char** argv) {
       if (held[k]) {
         const std::vector<he::LabelledPoint> tp = to_test_points(to_points.usableBeams(scan), k);
         test_points.insert(test_points.end(), tp.begin(), tp.end());
+        std::size_t i = 0;  // walk the points in HeldOutPoints' order: the hit, then the free points
+        for (const auto& b : to_points.usableBeams(scan)) {
+          if (b.hit) test_end_distance_m.push_back(0.0), ++i;
+          if (!(b.length_m > 0.0)) continue;
+          const double n_real = std::floor(b.length_m / held_cfg.free_spacing_m);
+          const int nf = n_real < 1.0 ? 1 : static_cast<int>(std::min(n_real, 1e7));
+          for (int f = 0; f < nf; ++f, ++i) {
+            test_end_distance_m.push_back(std::hypot(tp[i].x_m - b.end.x_m, tp[i].y_m - b.end.y_m));
+          }
+        }
+        if (i != tp.size()) throw std::logic_error("hilbert-map: held-out points out of step with their beams");
         continue;
       }
       auto t0 = Clock::now();
@@ -278,11 +294,14 @@ int run(int argc, char** argv) {
       summary["time_per_scan"]["octomap_insert"] = timingJson(t_octo_ms);
     }
     if (!test_points.empty()) {
-      std::vector<double> s_bhm, s_grid, s_octo;
+      std::vector<double> s_bhm, s_grid, s_octo, s_fused, v_bhm;
       std::vector<std::uint8_t> labels;
       for (const auto& p : test_points) {
         labels.push_back(p.occupied ? 1 : 0);
-        s_bhm.push_back(map->predict(p.x_m, p.y_m).p_occupied);
+        const he::BhmPrediction pr = map->predict(p.x_m, p.y_m);
+        s_bhm.push_back(pr.p_occupied);
+        v_bhm.push_back(pr.variance);
+        s_fused.push_back(rt->map().at(p.x_m, p.y_m).p_occupied);
         if (baselines) {
           s_grid.push_back(grid->probability(p.x_m, p.y_m));
           s_octo.push_back(octo->probability(p.x_m, p.y_m));
@@ -294,7 +313,18 @@ int run(int argc, char** argv) {
                                                           std::to_string(holdout_block_len)},
                             {"points", holdout_points},
                             {"seed", held_cfg.seed},
-                            {"auc_bhm", he::rocAuc(s_bhm, labels)}};
+                            {"auc_bhm", he::rocAuc(s_bhm, labels)},
+                            {"auc_fused_map", he::rocAuc(s_fused, labels)}};
+      if (!dump_test_path.empty()) {
+        std::ostringstream os;
+        os.precision(9);
+        os << "x,y,label,p_bhm,variance_bhm,p_fused,end_distance_m\n";
+        for (std::size_t i = 0; i < test_points.size(); ++i) {
+          os << test_points[i].x_m << ',' << test_points[i].y_m << ',' << int(labels[i]) << ',' << s_bhm[i] << ',' << v_bhm[i]
+             << ',' << s_fused[i] << ',' << test_end_distance_m.at(i) << '\n';
+        }
+        outputs.add(dump_test_path, os.str());
+      }
       if (baselines) {
         acc["auc_log_odds_grid"] = he::rocAuc(s_grid, labels);
         acc["auc_octomap"] = he::rocAuc(s_octo, labels);
