@@ -119,6 +119,13 @@ int run(int argc, char** argv) {
   app.add_option("--min-range", tdc.min_range_m, "minimum beam range, m")->capture_default_str();
   app.add_option("--free-spacing", tdc.free_sample_spacing_m, "one free training point per this much beam, m")
       ->capture_default_str();
+  app.add_option("--near-hit-free-points", tdc.near_hit_free_points,
+                 "extra free training points per hit, just in front of it (0: none)")
+      ->capture_default_str();
+  app.add_option("--near-hit-free-min", tdc.near_hit_free_min_m, "nearest a near-hit free point lies to the hit, m")
+      ->capture_default_str();
+  app.add_option("--near-hit-free-max", tdc.near_hit_free_max_m, "farthest a near-hit free point lies from the hit, m")
+      ->capture_default_str();
   app.add_option("--dump-test-points", dump_test_path,
                  "write the held-out points as CSV: x,y,label,p_bhm,variance_bhm,p_fused,distance to the beam's end (m)");
   app.add_option("--free-points", free_points,
@@ -339,6 +346,9 @@ int run(int argc, char** argv) {
                        {"prior_variance", map->config().prior_variance},
                        {"em_iterations", map->config().em_iterations}, {"max_range_m", tdc.max_range_m},
                        {"free_sample_spacing_m", tdc.free_sample_spacing_m}, {"free_points", free_points},
+                       {"near_hit_free_points", tdc.near_hit_free_points},
+                       {"near_hit_free_min_m", tdc.near_hit_free_min_m},
+                       {"near_hit_free_max_m", tdc.near_hit_free_max_m},
                        {"no_return", no_return}, {"use_bias", map->config().use_bias}};
 
   if (!bounds.valid()) throw std::runtime_error("the map holds no data to draw");

@@ -20,6 +20,12 @@ void ScanToTrainingData::Config::validate() const {
                "ScanToTrainingData::Config::free_sample_spacing_m", "finite and >= 0.001", free_sample_spacing_m);
   requireField(max_range_m / free_sample_spacing_m <= 1e7, "ScanToTrainingData::Config::free_sample_spacing_m",
                "at least max_range_m / 1e7 (at most 1e7 free points per beam)", free_sample_spacing_m);
+  requireField(near_hit_free_points >= 0 && near_hit_free_points <= 1000,
+               "ScanToTrainingData::Config::near_hit_free_points", "in [0, 1000]", near_hit_free_points);
+  requirePositive("ScanToTrainingData::Config::near_hit_free_min_m", near_hit_free_min_m);
+  requireField(std::isfinite(near_hit_free_max_m) && near_hit_free_max_m >= near_hit_free_min_m,
+               "ScanToTrainingData::Config::near_hit_free_max_m", "finite and >= near_hit_free_min_m",
+               near_hit_free_max_m);
 }
 
 ScanToTrainingData::ScanToTrainingData(const Config& config) : config_(config) { config_.validate(); }
@@ -107,6 +113,9 @@ TrainingData ScanToTrainingData::operator()(const LaserScan& scan) const {
     key = detail::streamState(key, keyOf(v, 1e6));
   }
   std::uint64_t state = detail::streamState(config_.seed, key);
+  // The near-hit points' own stream (a different key), so that the comb does not depend on them.
+  std::uint64_t near_state = detail::streamState(config_.seed, detail::streamState(key, 0x6e6561722d686974ull));
+  const double near_span_m = config_.near_hit_free_max_m - config_.near_hit_free_min_m;
   for (const UsableBeam& b : beams) {
     if (b.hit) out.points.push_back({b.end.x_m, b.end.y_m, true});
     const int n_free = std::max(1, static_cast<int>(std::floor(b.length_m / config_.free_sample_spacing_m)));
@@ -114,6 +123,13 @@ TrainingData ScanToTrainingData::operator()(const LaserScan& scan) const {
     const double off = shift ? detail::uniformOpen01(state) : 0.5;
     for (int k = 0; k < n_free; ++k) {
       const double t = b.length_m * (k + off) / n_free;
+      out.points.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
+    }
+    if (!b.hit) continue;
+    for (int k = 0; k < config_.near_hit_free_points; ++k) {
+      const double back_m = config_.near_hit_free_min_m + near_span_m * detail::uniformOpen01(near_state);
+      if (back_m >= b.length_m) continue;
+      const double t = b.length_m - back_m;
       out.points.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
     }
   }

@@ -189,3 +189,43 @@ TEST(ScanToTrainingData, FreeSpacingHasASaneMinimum) {
   c.free_sample_spacing_m = 1e-12;  // would ask for 1e13 points per beam
   EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
 }
+
+TEST(ScanToTrainingData, NearHitFreePointsLieJustInFrontOfTheHitAndLeaveTheCombAlone) {
+  std::vector<double> ranges;
+  for (int i = 0; i < 180; ++i) ranges.push_back(0.15 + 0.05 * i);  // 0.15 .. 9.1 m
+  const auto scan = scanOf(ranges);
+  const auto plain = he::ScanToTrainingData()(scan);
+  he::ScanToTrainingData::Config c;
+  c.near_hit_free_points = 2;
+  c.near_hit_free_min_m = 0.1;
+  c.near_hit_free_max_m = 0.3;
+  const auto td = he::ScanToTrainingData(c)(scan);
+  // Per beam: the hit, the comb (the same points as without the option), then the near-hit points
+  // at 0.1 .. 0.3 m before the hit; a beam no longer than the distance gets none.
+  std::size_t k = 0, j = 0, near = 0;
+  for (const double d : ranges) {
+    ASSERT_TRUE(td.points[k].occupied);
+    ASSERT_TRUE(plain.points[j].occupied);
+    ++k, ++j;
+    while (j < plain.points.size() && !plain.points[j].occupied) {
+      ASSERT_LT(k, td.points.size());
+      EXPECT_EQ(td.points[k].x_m, plain.points[j].x_m);
+      EXPECT_EQ(td.points[k].y_m, plain.points[j].y_m);
+      ++k, ++j;
+    }
+    while (k < td.points.size() && !td.points[k].occupied) {
+      const double t = std::hypot(td.points[k].x_m - 1.0, td.points[k].y_m - 2.0);
+      EXPECT_GE(d - t, 0.1 - kPosTol);
+      EXPECT_LE(d - t, 0.3 + kPosTol);
+      ++k, ++near;
+    }
+  }
+  EXPECT_EQ(k, td.points.size());
+  EXPECT_GT(near, 2u * 170u);  // all but the shortest beams get both
+  EXPECT_LE(near, 2u * 180u);
+  c.near_hit_free_max_m = 0.05;  // below the minimum
+  EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
+  c.near_hit_free_max_m = 0.3;
+  c.near_hit_free_points = -1;
+  EXPECT_THROW(he::ScanToTrainingData{c}, std::invalid_argument);
+}

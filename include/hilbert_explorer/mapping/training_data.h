@@ -72,6 +72,16 @@ class ScanToTrainingData {
     bool free_space_from_no_return = true; ///< use no-return beams as free space up to max_range_m
     FreePointPlacement free_point_placement = FreePointPlacement::kShifted;
     std::uint64_t seed = 1;                ///< of the offsets (kShifted only)
+    /// Extra free points just in front of each hit: this many per beam that hit, each at a seeded
+    /// distance uniform on [near_hit_free_min_m, near_hit_free_max_m] before the hit (beams no
+    /// longer than the distance get none). They come from a stream of their own, so the comb is
+    /// the same with or without them. 0 (the default): none. Measured on the Intel log (random
+    /// held-out points, docs/benchmarks.md): no gain (1 point at 0.1-0.3 m: AUC 0.9819 -> 0.9819,
+    /// 2 points 0.9812, 0.02-0.1 m with 0.15 m hinges 0.9849 -> 0.9836) for 29 % more points: the
+    /// shifted comb already gives a free density uniform along the beam right up to the hit.
+    int near_hit_free_points = 0;
+    double near_hit_free_min_m = 0.1;      ///< nearest to the hit, m (> 0)
+    double near_hit_free_max_m = 0.3;      ///< farthest from the hit, m (>= near_hit_free_min_m)
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
