@@ -117,12 +117,13 @@ int run(int argc, char** argv) {
   he::MissionOptions mission_options;
   std::size_t scans_wanted = 100000, round_scans = 0;
   double max_wall_s = 0.0, resolution = 0.1;
-  bool quiet = false;
+  bool quiet = false, same_seed = false;
   app.add_option("--map", map_path, "map: a map_server YAML or an image");
   app.add_option("--out", out_dir, "output folder (soak.json, soak_cycles.csv, soak_rounds.csv)");
   app.add_option("--scans", scans_wanted, "stop once the simulator has taken this many scans, over all rounds")->capture_default_str();
   app.add_option("--round-scans", round_scans, "a round ends after this many scans (0: when its exploration ends)")
       ->capture_default_str();
+  app.add_flag("--same-seed", same_seed, "every round the same mission (seed, not seed + round): rounds to compare like with like");
   app.add_option("--max-wall", max_wall_s, "also stop after this much wall time, s (0: no limit); what was measured is written")
       ->capture_default_str();
   // The mission's settings (apps/common/mission_options.h) for every round; the soak sets each
@@ -156,12 +157,15 @@ int run(int argc, char** argv) {
   const auto wallS = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
   const double rss_start = residentMiB();
   std::vector<CycleRow> cycles;
+  // At most a cycle per simulator step: reserved so that growing it never copies (its pages are
+  // touched as rows are written: records_mib in soak.json is that share of the resident size).
+  cycles.reserve(static_cast<std::size_t>(std::ceil(static_cast<double>(scans_wanted) * steps_per_scan)) + 1);
   std::vector<RoundRow> rounds;
   std::size_t scans_total = 0, collisions = 0;
   bool out_of_time = false;
   while (scans_total < scans_wanted && !out_of_time) {
     he::MissionConfig c = cfg;
-    c.seed = cfg.seed + rounds.size();
+    c.seed = same_seed ? cfg.seed : cfg.seed + rounds.size();
     const std::size_t left = scans_wanted - scans_total;
     const std::size_t this_round = round_scans > 0 ? std::min(left, round_scans) : left;
     // The step at which the simulator takes the round's last scan (scans at steps 0, k, 2k, ...).
@@ -229,6 +233,9 @@ int run(int argc, char** argv) {
   j["seed"] = cfg.seed;
   j["scans_wanted"] = scans_wanted;
   j["round_scans"] = round_scans;
+  j["same_seed"] = same_seed;
+  // The soak's own per-cycle records, which the resident size includes (they grow with the run).
+  j["records_mib"] = static_cast<double>(cycles.size() * sizeof(CycleRow)) / (1024.0 * 1024.0);
   j["scans"] = scans_total;
   j["stopped_by"] = out_of_time ? "max_wall" : "scans";
   j["rounds"] = rounds.size();

@@ -298,12 +298,15 @@ std::vector<Point2> Explorer::hitsInTheWay(const Pose2& pose, double v_mps, doub
   if (config_.safety_lookahead_s <= 0.0) return out;
   const double reach = config_.view.robot_radius_m + config_.hit_safety_margin_m;
   constexpr int kSamples = 5;  // along the look-ahead arc: 0.08 s apart at the default 0.4 s
+  Point2 arc[kSamples];
+  for (int k = 1; k <= kSamples; ++k) {
+    arc[k - 1] = integrateUnicycle(pose, v_mps, omega_radps, config_.safety_lookahead_s * k / kSamples).position();
+  }
   for (const std::vector<Point2>* hits : {&safety_hits_, &previous_safety_hits_}) {
     for (const Point2& h : *hits) {
       const double now = distance(pose.position(), h);
-      for (int k = 1; k <= kSamples; ++k) {
-        const Pose2 q = integrateUnicycle(pose, v_mps, omega_radps, config_.safety_lookahead_s * k / kSamples);
-        const double d = distance(q.position(), h);
+      for (const Point2& q : arc) {
+        const double d = distance(q, h);
         if (d < reach && d < now) {
           out.push_back(h);
           break;

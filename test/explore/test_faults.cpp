@@ -501,17 +501,17 @@ he::MissionConfig everyFault(std::uint64_t seed) {
 }
 
 TEST(FaultyMission, EveryFaultAtOnceIsDeterministic) {
-  // Every fault at once is a hard mission: in one of seeds 1-4 (seed 2) the robot ends up in the
-  // start room with its doorway closed in the view (20 % dropout, noise, jitter and an obstacle
-  // next to it) and stops at 59 % with "no_frontiers". Asserted: three of the four reach the
-  // target with no collision, and a run repeats exactly.
+  // Every fault at once is a hard mission: seed 2 once ended in the start room with its doorway
+  // closed in the view (20 % dropout, noise, jitter and an obstacle next to it) at 59 %, before
+  // the raw-hit check and the approach moves. Asserted: all of seeds 1-4 reach the target with no
+  // collision, and a run repeats exactly.
   int explored = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const he::MissionResult r = he::Mission(rooms(), everyFault(seed)).run();
     EXPECT_EQ(r.collisions, 0u) << "seed " << seed;
     explored += r.final_coverage >= kObstacleCoverageGoal && r.stop_reason == "coverage_target" ? 1 : 0;
   }
-  EXPECT_GE(explored, 3);
+  EXPECT_EQ(explored, 4);
   const he::MissionConfig c = everyFault(1);
   const he::MissionResult a = he::Mission(rooms(), c).run();
   expectExplored(a, "every fault", kObstacleCoverageGoal);
