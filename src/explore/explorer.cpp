@@ -89,6 +89,7 @@ void Explorer::Config::validate() const {
   requireNonNegative("Explorer::Config::safety_lookahead_s", safety_lookahead_s);
   requireNonNegative("Explorer::Config::hit_safety_range_m", hit_safety_range_m);
   requireNonNegative("Explorer::Config::hit_safety_margin_m", hit_safety_margin_m);
+  requireNonNegative("Explorer::Config::hit_mark_memory_s", hit_mark_memory_s);
   requirePositive("Explorer::Config::progress_timeout_s", progress_timeout_s);
   requirePositive("Explorer::Config::progress_min_m", progress_min_m);
   requirePositive("Explorer::Config::blacklist_radius_m", blacklist_radius_m);
@@ -166,7 +167,9 @@ bool Explorer::addScan(const LaserScan& measured) {
       const double r = scan.ranges_m[i];
       if (!std::isfinite(r) || r <= 0.0 || r > config_.hit_safety_range_m || scan.isNoReturn(i)) continue;
       const double a = scan.beamAngleInMapRad(i);
-      safety_hits_.push_back({s.x_m + r * std::cos(a), s.y_m + r * std::sin(a)});
+      const Point2 hit{s.x_m + r * std::cos(a), s.y_m + r * std::sin(a)};
+      if (!inTheOpen(hit)) continue;  // a wall the view knows: the view's own check keeps the margin
+      safety_hits_.push_back(hit);
     }
   }
   const std::size_t new_marks = markNewObstacles(scan);
@@ -284,7 +287,8 @@ std::size_t Explorer::markNewObstacles(const LaserScan& scan) {
 std::vector<Point2> Explorer::obstacleMarks() const {
   const double res = config_.map.map.resolution_m;
   std::vector<Point2> out;
-  out.reserve(marks_.size());
+  out.reserve(marks_.size() + hit_marks_.size());
+  for (const auto& m : hit_marks_) out.push_back(m.first);
   for (const auto& entry : marks_) {
     const std::int64_t cx = entry.first >> 32;  // arithmetic shift: the sign of cx comes back
     const auto cy = static_cast<std::int64_t>(static_cast<std::int32_t>(entry.first & 0xffffffffLL));
@@ -317,13 +321,20 @@ std::vector<Point2> Explorer::hitsInTheWay(const Pose2& pose, double v_mps, doub
   return out;
 }
 
+bool Explorer::inTheOpen(const Point2& p) const {
+  return !view_ || (view_->classAt(p) == CellClass::kFree && view_->clearanceM(p) >= view_->geometry().resolution_m);
+}
+
 void Explorer::markHits(const std::vector<Point2>& hits) {
+  // Short-lived and never renewed: they are there to make the next cycle plan round the thing,
+  // not to remember it (the map and the new-obstacle marks do that). The hits are in the open
+  // (inTheOpen): one on a wall the view knows, a door jamb's corner, would close the doorway.
   const double res = config_.map.map.resolution_m;
   for (const Point2& hit : hits) {
-    const auto cx = static_cast<std::int64_t>(std::floor(hit.x_m / res));
-    const auto cy = static_cast<std::int64_t>(std::floor(hit.y_m / res));
-    const std::int64_t key = static_cast<std::int64_t>(static_cast<std::uint64_t>(cx) << 32) ^ (cy & 0xffffffffLL);
-    if (marks_.emplace(key, newest_stamp_s_).second) ++marks_made_;
+    const Point2 centre{(std::floor(hit.x_m / res) + 0.5) * res, (std::floor(hit.y_m / res) + 0.5) * res};
+    const bool known = std::any_of(hit_marks_.begin(), hit_marks_.end(),
+                                   [&](const std::pair<Point2, double>& m) { return distance(m.first, centre) < 0.5 * res; });
+    if (!known) hit_marks_.emplace_back(centre, newest_stamp_s_);
   }
 }
 
@@ -447,6 +458,11 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
   for (auto it = marks_.begin(); it != marks_.end();) {  // expire the marks no hit renewed
     it = newest_stamp_s_ - it->second > config_.new_obstacle_memory_s ? marks_.erase(it) : std::next(it);
   }
+  hit_marks_.erase(std::remove_if(hit_marks_.begin(), hit_marks_.end(),
+                                  [&](const std::pair<Point2, double>& m) {
+                                    return newest_stamp_s_ - m.second > config_.hit_mark_memory_s;
+                                  }),
+                   hit_marks_.end());
   view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacleMarks());
   frontiers_ = detectFrontiers(*view_, config_.frontiers);
   const bool path_blocked = remainingPathBlocked(pose);

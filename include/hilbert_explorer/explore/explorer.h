@@ -60,11 +60,14 @@
 /// even slowly stops the robot and the next step replans. A robot whose disc already overlaps
 /// blocked view cells may take an arc that ends farther from them (else it could only turn).
 /// The same look-ahead also checks the raw laser hits of the last two scans within
-/// `hit_safety_range_m` of the sensor: an arc that brings the disc within `hit_safety_margin_m` of
-/// a hit (nearer than it is now) is unsafe whatever the view says. The continuous map smooths
-/// away what is smaller than its kernel (a chair leg, a single-cell speck of a floor plan), and the
-/// view would drive the robot into it; a hit that stops the robot so becomes an obstacle mark
-/// (below), so the next cycle plans round it. O(hits x 5 arc samples) per step.
+/// `hit_safety_range_m` of the sensor that lie in the open (a view cell that is free and not next
+/// to a blocked one: walls the view knows are its own check's, with their margin; a door jamb the
+/// robot passes close to is not an obstacle to stop for): an arc that brings the disc within
+/// `hit_safety_margin_m` of such a hit (nearer than it is now) is unsafe whatever the view says.
+/// The continuous map smooths away what is smaller than its kernel (a chair leg, a single-cell
+/// speck of a floor plan), and the view would drive the robot into it. A hit that stops the robot
+/// so becomes an obstacle mark for `hit_mark_memory_s` (not renewed), so the next cycle plans
+/// round it. O(hits x 5 arc samples) per step.
 ///
 /// ## Never stuck
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
@@ -132,6 +135,7 @@ class Explorer {
     double safety_lookahead_s = 0.4;        ///< >= 0 (0: no look-ahead check)
     double hit_safety_range_m = 1.0;        ///< >= 0: scan hits this close to the sensor are checked (0: none)
     double hit_safety_margin_m = 0.03;      ///< >= 0: kept between the robot's disc and a hit
+    double hit_mark_memory_s = 3.0;         ///< >= 0: how long a hit that stopped the robot stays marked
     double progress_timeout_s = 30.0;       ///< > 0
     double progress_min_m = 0.25;           ///< > 0: getting this much closer to the goal is progress
     double blacklist_radius_m = 0.75;       ///< > 0
@@ -225,7 +229,8 @@ class Explorer {
   /// Scans integrated out of turn because they showed something new in free space near the robot
   /// (see the file comment), each followed by a cycle.
   std::size_t newObstacleScans() const { return new_obstacle_scans_; }
-  /// The centres of the live obstacle marks (see the file comment), in no particular order.
+  /// The centres of the live obstacle marks (see the file comment; the hit marks too), in no
+  /// particular order.
   std::vector<Point2> obstacleMarks() const;
   /// Marks made so far (renewals not counted).
   std::size_t obstacleMarksMade() const { return marks_made_; }
@@ -247,7 +252,10 @@ class Explorer {
   /// The hits (of safety_hits_) that the unicycle arc from `pose` brings within the robot's disc
   /// plus hit_safety_margin_m, nearer than they are now; empty when the arc is clear of them.
   std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
-  /// Makes obstacle marks of `hits` (see markNewObstacles), stamped at the newest scan.
+  /// Whether a point lies in a view cell that is free and not next to a blocked one (true before
+  /// the first view): where the view holds nothing, so a laser hit there is something it lacks.
+  bool inTheOpen(const Point2& p) const;
+  /// Short-lived obstacle marks of `hits` (see the file comment).
   void markHits(const std::vector<Point2>& hits);
   /// Towards frontiers no path reaches: see "Never stuck" in the file comment.
   std::optional<Plan> approachPlan(const PlanningContext& context) const;
@@ -291,6 +299,7 @@ class Explorer {
   /// Hits within hit_safety_range_m of the sensor, of the newest and the one before.
   std::vector<Point2> safety_hits_, previous_safety_hits_;
   std::size_t hit_stops_ = 0;
+  std::vector<std::pair<Point2, double>> hit_marks_;  ///< cell centre, stamp (markHits)
   std::size_t safety_stops_ = 0;
   std::size_t paths_blocked_ = 0;
   std::size_t new_obstacle_scans_ = 0;
