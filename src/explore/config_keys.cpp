@@ -157,6 +157,8 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_range_m; }));
   k.push_back(dbl("explorer.hit_safety_margin_m", "kept between the robot's disc and a hit",
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_margin_m; }));
+  k.push_back(dbl("explorer.hit_mark_memory_s", "a hit that stopped the robot stays an obstacle this long",
+                  [](MissionConfig& c) -> double& { return c.explorer.hit_mark_memory_s; }));
   k.push_back(dbl("explorer.progress_timeout_s", "blacklist a goal after this long without progress",
                   [](MissionConfig& c) -> double& { return c.explorer.progress_timeout_s; }));
   k.push_back(dbl("explorer.new_obstacle_range_m", "scan hits this close in free space make a cycle now (0: never)",
