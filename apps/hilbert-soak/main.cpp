@@ -42,6 +42,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// What the allocator has handed out and not got back, MiB (glibc's mallinfo2: in-use chunks of
+// the heap plus mmapped ones). Unlike the resident size it does not depend on where in its pages
+// the allocator placed the chunks.
+double heapMiB() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+}
+
 // Resident set size of this process in MiB, from /proc/self/statm (pages). 0 where unavailable.
 double residentMiB() {
   std::ifstream in("/proc/self/statm");
@@ -61,6 +69,7 @@ struct CycleRow {
   double cycle_cpu_ms = 0.0;    // the same in thread CPU time: what the load of other processes leaves out
   double wall_ms = 0.0;         // wall time since the previous cycle: simulation, scans, cycle
   double rss_mib = 0.0;
+  double heap_mib = 0.0;  // bytes the allocator has handed out and not got back (mallinfo2)
 };
 
 struct RoundRow {
@@ -70,6 +79,7 @@ struct RoundRow {
   double coverage = 0.0, sim_time_s = 0.0, wall_s = 0.0;
   double rss_peak_mib = 0.0;   // highest at a cycle of the round
   double rss_after_mib = 0.0;  // once the round's Mission is gone: what the process keeps
+  double heap_after_mib = 0.0;
   std::string stop_reason;
 };
 
@@ -88,8 +98,8 @@ double median(std::vector<double> v) {
 
 // Medians over the cycles whose cumulative scan count lies in (lo, hi] of all scans.
 nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
-  std::vector<double> cycle_ms, cycle_cpu_ms, wall_ms_per_scan, rss;
-  double rss_max = 0.0;
+  std::vector<double> cycle_ms, cycle_cpu_ms, wall_ms_per_scan, rss, heap;
+  double rss_max = 0.0, heap_max = 0.0;
   std::size_t scans = 0;
   for (const CycleRow& r : rows) {
     const double s = static_cast<double>(r.scans_total);
@@ -98,6 +108,8 @@ nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
     cycle_cpu_ms.push_back(r.cycle_cpu_ms);
     if (r.scans > 0) wall_ms_per_scan.push_back(r.wall_ms / static_cast<double>(r.scans));
     rss.push_back(r.rss_mib);
+    heap.push_back(r.heap_mib);
+    heap_max = std::max(heap_max, r.heap_mib);
     rss_max = std::max(rss_max, r.rss_mib);
     scans += r.scans;
   }
@@ -107,7 +119,9 @@ nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
           {"cycle_cpu_ms_median", median(cycle_cpu_ms)},
           {"wall_ms_per_scan_median", median(wall_ms_per_scan)},
           {"rss_mib_median", median(rss)},
-          {"rss_mib_max", rss_max}};
+          {"rss_mib_max", rss_max},
+          {"heap_mib_median", median(heap)},
+          {"heap_mib_max", heap_max}};
 }
 
 int run(int argc, char** argv) {
@@ -189,6 +203,7 @@ int run(int argc, char** argv) {
         row.cycle_cpu_ms = m.explorer().cycles().back().cpu_ms;
         row.wall_ms = std::chrono::duration<double, std::milli>(now - last).count();
         row.rss_mib = residentMiB();
+        row.heap_mib = heapMiB();
         round.rss_peak_mib = std::max(round.rss_peak_mib, row.rss_mib);
         cycles.push_back(row);
         last = now;
@@ -215,12 +230,13 @@ int run(int argc, char** argv) {
     round.wall_s = std::chrono::duration<double>(Clock::now() - round0).count();
     malloc_trim(0);
     round.rss_after_mib = residentMiB();
+    round.heap_after_mib = heapMiB();
     scans_total += round.scans;
     collisions += round.collisions;
     if (!quiet) {
-      std::fprintf(stderr, "round %zu: %zu scans (total %zu / %zu), coverage %.1f %%, %s, %zu collisions, %.0f s, RSS peak %.1f MiB, after %.1f MiB\n",
+      std::fprintf(stderr, "round %zu: %zu scans (total %zu / %zu), coverage %.1f %%, %s, %zu collisions, %.0f s, RSS peak %.1f MiB, after %.1f MiB (heap %.1f MiB)\n",
                    round.round, round.scans, scans_total, scans_wanted, 100.0 * round.coverage, round.stop_reason.c_str(),
-                   round.collisions, round.wall_s, round.rss_peak_mib, round.rss_after_mib);
+                   round.collisions, round.wall_s, round.rss_peak_mib, round.rss_after_mib, round.heap_after_mib);
     }
     rounds.push_back(round);
     if (round.scans == 0) throw std::runtime_error("a round took no scans: the soak cannot make progress");
@@ -247,19 +263,19 @@ int run(int argc, char** argv) {
   j["last_10pct"] = window(cycles, 0.9 * total, total);
   nlohmann::json per_round = nlohmann::json::array();
   std::ostringstream rounds_csv, cycles_csv;
-  rounds_csv << "round,seed,scans,cycles,coverage,sim_time_s,wall_s,collisions,rss_peak_mib,rss_after_mib,stop_reason\n";
+  rounds_csv << "round,seed,scans,cycles,coverage,sim_time_s,wall_s,collisions,rss_peak_mib,rss_after_mib,heap_after_mib,stop_reason\n";
   for (const RoundRow& r : rounds) {
     per_round.push_back({{"round", r.round}, {"seed", r.seed}, {"scans", r.scans}, {"coverage", r.coverage},
-                         {"collisions", r.collisions}, {"rss_peak_mib", r.rss_peak_mib}, {"rss_after_mib", r.rss_after_mib},
+                         {"collisions", r.collisions}, {"rss_peak_mib", r.rss_peak_mib}, {"rss_after_mib", r.rss_after_mib}, {"heap_after_mib", r.heap_after_mib},
                          {"wall_s", r.wall_s}, {"stop_reason", r.stop_reason}});
     rounds_csv << r.round << ',' << r.seed << ',' << r.scans << ',' << r.cycles << ',' << r.coverage << ',' << r.sim_time_s << ','
-               << r.wall_s << ',' << r.collisions << ',' << r.rss_peak_mib << ',' << r.rss_after_mib << ',' << r.stop_reason << '\n';
+               << r.wall_s << ',' << r.collisions << ',' << r.rss_peak_mib << ',' << r.rss_after_mib << ',' << r.heap_after_mib << ',' << r.stop_reason << '\n';
   }
   j["per_round"] = per_round;
-  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,cycle_cpu_ms,wall_ms,rss_mib\n";
+  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,cycle_cpu_ms,wall_ms,rss_mib,heap_mib\n";
   for (const CycleRow& r : cycles) {
     cycles_csv << r.round << ',' << r.sim_time_s << ',' << r.scans_total << ',' << r.scans << ',' << r.cycle_ms << ',' << r.cycle_cpu_ms << ',' << r.wall_ms
-               << ',' << r.rss_mib << '\n';
+               << ',' << r.rss_mib << ',' << r.heap_mib << '\n';
   }
   he::OutputFiles outputs;
   const fs::path out(out_dir);
@@ -276,7 +292,7 @@ int run(int argc, char** argv) {
   for (const char* k : {"cycles", "scans"}) {
     std::printf("%-26s %14zu %14zu\n", k, a[k].get<std::size_t>(), b[k].get<std::size_t>());
   }
-  for (const char* k : {"cycle_ms_median", "cycle_cpu_ms_median", "wall_ms_per_scan_median", "rss_mib_median", "rss_mib_max"}) {
+  for (const char* k : {"cycle_ms_median", "cycle_cpu_ms_median", "wall_ms_per_scan_median", "rss_mib_median", "rss_mib_max", "heap_mib_median", "heap_mib_max"}) {
     std::printf("%-26s %14.2f %14.2f\n", k, a[k].get<double>(), b[k].get<double>());
   }
   return collisions > 0 ? 2 : 0;
