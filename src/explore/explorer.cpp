@@ -41,6 +41,22 @@ constexpr double kTimeGridPerS = 1e6;    // 1 us
 double onGrid(double v, double per_unit) { return std::isfinite(v) ? std::round(v * per_unit) / per_unit : v; }
 // float32 and back: what a sensor_msgs/LaserScan carries (non-finite values stay as they are).
 double asFloat32(double v) { return std::isfinite(v) ? static_cast<double>(static_cast<float>(v)) : v; }
+// An obstacle mark's key: its fused-map cell (of side res_m), x in the high and y in the low 32 bits.
+std::int64_t markKey(const Point2& p, double res_m) {
+  const auto cx = static_cast<std::int64_t>(std::floor(p.x_m / res_m));
+  const auto cy = static_cast<std::int64_t>(std::floor(p.y_m / res_m));
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(cx) << 32) ^ (cy & 0xffffffffLL);
+}
+Point2 markCentre(std::int64_t key, double res_m) {
+  const std::int64_t cx = key >> 32;  // arithmetic shift: the sign of cx comes back
+  const auto cy = static_cast<std::int64_t>(static_cast<std::int32_t>(key & 0xffffffffLL));
+  return {(static_cast<double>(cx) + 0.5) * res_m, (static_cast<double>(cy) + 0.5) * res_m};
+}
+// Drops the marks whose stamp is more than memory_s before `now_s`.
+void expireMarks(std::unordered_map<std::int64_t, double>& marks, double now_s, double memory_s) {
+  for (auto it = marks.begin(); it != marks.end();) it = now_s - it->second > memory_s ? marks.erase(it) : std::next(it);
+}
+
 Pose2 onGrid(const Pose2& p) {
   return {onGrid(p.x_m, kPoseGridPerM), onGrid(p.y_m, kPoseGridPerM),
           std::isfinite(p.theta_rad) ? onGrid(wrapAngle(p.theta_rad), kAngleGridPerRad) : p.theta_rad};
@@ -269,9 +285,7 @@ std::size_t Explorer::markNewObstacles(const LaserScan& scan) {
     if (!std::isfinite(r) || r <= 0.0 || r > config_.new_obstacle_range_m || scan.isNoReturn(i)) continue;
     const double a = scan.beamAngleInMapRad(i);
     const Point2 hit{T.x_m + r * std::cos(a), T.y_m + r * std::sin(a)};
-    const auto cx = static_cast<std::int64_t>(std::floor(hit.x_m / res));
-    const auto cy = static_cast<std::int64_t>(std::floor(hit.y_m / res));
-    const std::int64_t key = static_cast<std::int64_t>(static_cast<std::uint64_t>(cx) << 32) ^ (cy & 0xffffffffLL);
+    const std::int64_t key = markKey(hit, res);
     const auto it = marks_.find(key);
     if (it != marks_.end()) {
       it->second = std::max(it->second, scan.stamp_s);  // seen again: renewed
@@ -288,12 +302,8 @@ std::vector<Point2> Explorer::obstacleMarks() const {
   const double res = config_.map.map.resolution_m;
   std::vector<Point2> out;
   out.reserve(marks_.size() + hit_marks_.size());
-  for (const auto& m : hit_marks_) out.push_back(m.first);
-  for (const auto& entry : marks_) {
-    const std::int64_t cx = entry.first >> 32;  // arithmetic shift: the sign of cx comes back
-    const auto cy = static_cast<std::int64_t>(static_cast<std::int32_t>(entry.first & 0xffffffffLL));
-    out.push_back({(static_cast<double>(cx) + 0.5) * res, (static_cast<double>(cy) + 0.5) * res});
-  }
+  for (const auto& entry : hit_marks_) out.push_back(markCentre(entry.first, res));
+  for (const auto& entry : marks_) out.push_back(markCentre(entry.first, res));
   return out;
 }
 
@@ -329,13 +339,7 @@ void Explorer::markHits(const std::vector<Point2>& hits) {
   // Short-lived and never renewed: they are there to make the next cycle plan round the thing,
   // not to remember it (the map and the new-obstacle marks do that). The hits are in the open
   // (inTheOpen): one on a wall the view knows, a door jamb's corner, would close the doorway.
-  const double res = config_.map.map.resolution_m;
-  for (const Point2& hit : hits) {
-    const Point2 centre{(std::floor(hit.x_m / res) + 0.5) * res, (std::floor(hit.y_m / res) + 0.5) * res};
-    const bool known = std::any_of(hit_marks_.begin(), hit_marks_.end(),
-                                   [&](const std::pair<Point2, double>& m) { return distance(m.first, centre) < 0.5 * res; });
-    if (!known) hit_marks_.emplace_back(centre, newest_stamp_s_);
-  }
+  for (const Point2& hit : hits) hit_marks_.emplace(markKey(hit, config_.map.map.resolution_m), newest_stamp_s_);
 }
 
 std::optional<Plan> Explorer::recoveryPlan(const PlanningContext& context) const {
@@ -455,14 +459,8 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
   map_cpu_ms_since_cycle_ = 0.0;
   const double cpu0 = threadCpuMs();
   auto t0 = Clock::now();
-  for (auto it = marks_.begin(); it != marks_.end();) {  // expire the marks no hit renewed
-    it = newest_stamp_s_ - it->second > config_.new_obstacle_memory_s ? marks_.erase(it) : std::next(it);
-  }
-  hit_marks_.erase(std::remove_if(hit_marks_.begin(), hit_marks_.end(),
-                                  [&](const std::pair<Point2, double>& m) {
-                                    return newest_stamp_s_ - m.second > config_.hit_mark_memory_s;
-                                  }),
-                   hit_marks_.end());
+  expireMarks(marks_, newest_stamp_s_, config_.new_obstacle_memory_s);  // the marks no hit renewed
+  expireMarks(hit_marks_, newest_stamp_s_, config_.hit_mark_memory_s);
   view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacleMarks());
   frontiers_ = detectFrontiers(*view_, config_.frontiers);
   const bool path_blocked = remainingPathBlocked(pose);

@@ -299,7 +299,7 @@ class Explorer {
   /// Hits within hit_safety_range_m of the sensor, of the newest and the one before.
   std::vector<Point2> safety_hits_, previous_safety_hits_;
   std::size_t hit_stops_ = 0;
-  std::vector<std::pair<Point2, double>> hit_marks_;  ///< cell centre, stamp (markHits)
+  std::unordered_map<std::int64_t, double> hit_marks_;  ///< fused-map cell key -> stamp of the stop (markHits)
   std::size_t safety_stops_ = 0;
   std::size_t paths_blocked_ = 0;
   std::size_t new_obstacle_scans_ = 0;
