@@ -189,6 +189,9 @@ int run(int argc, char** argv) {
   app.add_option("--no-return", no_return, "beams beyond --max-range: 'drop' (Intel protocol) or 'free'")
       ->check(CLI::IsMember({"free", "drop"}))
       ->capture_default_str();
+  app.add_option("--hinge-spacing", cfg.bhm.hinge_spacing_m, "BHM hinge lattice spacing, m")->capture_default_str();
+  app.add_option("--gamma", cfg.bhm.gamma, "BHM RBF precision, 1/m^2")->capture_default_str();
+  app.add_option("--kernel-cutoff", cfg.bhm.kernel_cutoff, "BHM kernel truncation threshold")->capture_default_str();
   app.add_option("--octomap-resolution", octomap_res, "OctoMap run in lockstep as the anchor, cell size m")
       ->capture_default_str();
   app.add_flag("!--no-octomap", octomap, "do not run OctoMap alongside");

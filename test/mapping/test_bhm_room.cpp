@@ -114,8 +114,9 @@ TEST_F(RoomMapping, AgreesWithGroundTruthAwayFromBoundaries) {
   EXPECT_GT(static_cast<double>(agree) / total, kMinGroundTruthAgreement);
 }
 
-// Space behind the walls, which no beam reaches, reads unknown. A wall's occupied blur reaches one
-// kernel radius r_c beyond its hits (the hinges next to them learnt "occupied"); beyond that, plus
+// Space behind the walls, which no beam reaches, reads unknown. A wall's occupied blur reaches two
+// kernel radii r_c beyond its hits (hinges up to r_c behind them learnt "occupied", and their
+// kernels reach r_c further); beyond that, plus
 // three sigma of range noise, "behind the wall" must be p = 0.5 within kUnknownProbTol, and on the
 // way there p may never dip towards "free" nor jump (a learnt global bias once made it 0.26 just
 // behind the wall, then 0.5 one kernel radius further out). Checked on the BHM and on the
@@ -132,7 +133,7 @@ TEST_F(RoomMapping, UnseenSpaceBehindTheWallsReadsUnknown) {
     bhm.update(train(s).points);
     rt.integrate(s);
   }
-  const double behind_m = bhm.config().cutoffRadius() + 3.0 * kRangeNoiseM;
+  const double behind_m = 2.0 * bhm.config().cutoffRadius() + 3.0 * kRangeNoiseM;
   struct Line {
     double x, y, nx, ny;  // a point on the wall and the outward normal
   };
@@ -165,7 +166,7 @@ TEST_F(RoomMapping, UnseenSpaceBehindTheWallsReadsUnknown) {
       EXPECT_GE(c.entropy, kUnknownEntropyShare * kLn2);
     }
   }
-  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(checked, 900u);
   // The room itself was mapped: the walls read occupied, the middle free.
   EXPECT_GT(bhm.predict(0.0, 4.0).p_occupied, 0.8);
   EXPECT_LT(bhm.predict(3.5, 4.0).p_occupied, 0.2);

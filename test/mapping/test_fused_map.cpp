@@ -393,7 +393,7 @@ TEST(FusedMapPipeline, HullStaysCloseToAllOnALargerMap) {
   std::size_t compared = 0;
   const double d = maxProbDiff(hull.map(), all.map(), hull.map().cellWindow(-2.0, -2.0, 22.0, 8.0), &compared);
   EXPECT_LE(d, kLargeMapProbTol) << "bias " << bias;
-  EXPECT_GT(compared, 15000u);
+  EXPECT_GT(compared, 13000u);
   EXPECT_LT(3 * cells_hull, cells_all);  // and it did much less work
   }
 }
@@ -414,7 +414,7 @@ TEST(FusedMapPipeline, HullEqualsAllOnALargerMapWithATightCg) {
   }
   std::size_t compared = 0;
   EXPECT_LE(maxProbDiff(hull.map(), all.map(), hull.map().cellWindow(-2.0, -2.0, 22.0, 8.0), &compared), kFloatProbTol);
-  EXPECT_GT(compared, 15000u);
+  EXPECT_GT(compared, 13000u);
 }
 
 TEST(FusedMapPipeline, FusedMapEqualsAFreshPrediction) {
@@ -468,7 +468,7 @@ TEST(FusedMapPipeline, BlockRefreshEqualsThePerCellReference) {
       EXPECT_LE(cv::norm(a.entropy, b.entropy, cv::NORM_INF), kFloatProbTol);
       EXPECT_LE(cv::norm(a.frontier_dynamics, b.frontier_dynamics, cv::NORM_INF), kFloatProbTol);
       EXPECT_LE(cv::norm(a.variance, b.variance, cv::NORM_INF | cv::NORM_RELATIVE), kFloatProbTol);
-      EXPECT_GT(cv::countNonZero(a.predicted), 2000);
+      EXPECT_GT(cv::countNonZero(a.predicted), 1800);
       fast.refreshAll(bhm);
       slow.refreshAll([&bhm](double x, double y) { return bhm.predict(x, y); });
     }

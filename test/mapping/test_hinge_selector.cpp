@@ -324,7 +324,7 @@ TEST(HingeSelector, SinglePointGivesADiscOfHinges) {
         EXPECT_FALSE(sel.isSelected(h));
       }
     });
-    EXPECT_GE(within, 9u);
+    EXPECT_GE(within, static_cast<std::size_t>(std::floor(0.8 * kPi * m * m / (sp * sp))));  // not vacuous
   }
 }
 

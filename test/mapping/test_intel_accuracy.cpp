@@ -20,11 +20,12 @@ namespace he = hilbert_explorer;
 
 namespace {
 
-// Measured 0.9815 for the BHM and 0.9772 for its fused map (0.1 m cells); OctoMap and the
-// log-odds grid score 0.934. The bound leaves room for round-off across compilers, not for a
-// change of model (which moves the AUC by more than 0.002).
-constexpr double kMinBhmAuc = 0.98;
-constexpr double kMinFusedAuc = 0.975;
+// Measured 0.9836 for the BHM and 0.9783 for its fused map (0.1 m cells; the earlier defaults,
+// 0.25 m hinges / gamma 27 / cut-off 1e-3 / 1 m free spacing, scored 0.9819 and 0.9772); OctoMap and
+// the log-odds grid score 0.934. The bound leaves room for round-off across compilers, not for a
+// return to the earlier defaults.
+constexpr double kMinBhmAuc = 0.9825;
+constexpr double kMinFusedAuc = 0.9777;
 // The Intel protocol: beams over 40 m dropped (the log's no-return value is 81.83 m).
 constexpr double kIntelMaxRangeM = 40.0;
 constexpr std::size_t kHoldoutEvery = 10;

@@ -237,8 +237,10 @@ TEST(SparseBhmProperties, SelectionLeavesUnselectedHingesBitIdentical) {
   std::size_t changed = 0;
   map.forEachHinge([&](const he::HingeIndex& h, double m, double v) {
     const auto it = before.find({h.i, h.j});
-    if (!sel(h)) {
-      ASSERT_NE(it, before.end());
+    if (!sel(h) && it == before.end()) {  // in a block a selected hinge allocated: the prior
+      EXPECT_EQ(m, 0.0);
+      EXPECT_EQ(v, map.config().prior_variance);
+    } else if (!sel(h)) {
       EXPECT_EQ(m - it->second.first, kBitIdentical);
       EXPECT_EQ(v - it->second.second, kBitIdentical);
     } else if (it != before.end() && it->second.second != v) {
@@ -498,6 +500,7 @@ TEST(SparseBhmOracle, PredictMatchesBruteForceSumInEveryQuadrant) {
   for (int s = 0; s < 3; ++s) map.update(randomScan(rng, 300, -3.0, 3.0, -3.0, 3.0));
   const double r2 = c.cutoffRadius() * c.cutoffRadius();
   std::uniform_real_distribution<double> u(-3.5, 3.5);
+  int reached_points = 0;
   for (int k = 0; k < 500; ++k) {
     const double x = u(rng), y = u(rng);
     double mu = map.biasMean(), s2 = map.biasVariance();
@@ -515,10 +518,12 @@ TEST(SparseBhmOracle, PredictMatchesBruteForceSumInEveryQuadrant) {
         s2 += phi * phi * v;
       }
     }
-    ASSERT_TRUE(reached);
+    reached_points += reached ? 1 : 0;
     const double p = 1.0 / (1.0 + std::exp(-mu / std::sqrt(1.0 + M_PI * s2 / 8.0)));
     EXPECT_NEAR(map.predict(x, y).p_occupied, p, kOracleTol) << x << "," << y;
   }
+  // Most query points lie where data reached (the oracle then sums learnt weights, not priors).
+  EXPECT_GT(reached_points, 400);
 }
 
 TEST(SparseBhmOracle, PredictRowIsBitIdenticalAndPredictGridEqualToPointPredictions) {

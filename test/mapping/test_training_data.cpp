@@ -44,7 +44,8 @@ TEST(ScanToTrainingData, EndPointOccupiedAndFreePointsAtTheStrataCentres) {
 }
 
 TEST(ScanToTrainingData, ShiftedFreePointsFillTheirStrataReproducibly) {
-  const he::ScanToTrainingData f;  // shifted, 1 m
+  const he::ScanToTrainingData f;  // the defaults: shifted
+  const double spacing = f.config().free_sample_spacing_m;
   std::vector<double> ranges;
   for (int i = 0; i < 180; ++i) ranges.push_back(0.5 + 0.05 * i);  // 0.5 .. 9.45 m
   const auto scan = scanOf(ranges);
@@ -52,7 +53,7 @@ TEST(ScanToTrainingData, ShiftedFreePointsFillTheirStrataReproducibly) {
   std::size_t k = 0, free_points = 0, last_tenth = 0;
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const double d = ranges[i];
-    const int n = std::max(1, static_cast<int>(std::floor(d / 1.0)));
+    const int n = std::max(1, static_cast<int>(std::floor(d / spacing)));
     ASSERT_TRUE(td.points[k++].occupied);
     double first_t = 0.0;
     for (int s = 0; s < n; ++s, ++k) {

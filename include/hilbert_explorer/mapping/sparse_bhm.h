@@ -91,9 +91,17 @@ double binaryEntropy(double p);
 class SparseBhm {
  public:
   struct Config {
-    double hinge_spacing_m = 0.25;    ///< lattice spacing of the hinge points
-    double gamma = 27.0;              ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma) = 0.136 m)
-    double kernel_cutoff = 1e-3;      ///< kernel values below this are 0 (sparsity); in (0, 1)
+    // The kernel defaults were chosen on the Intel log's random-point protocol (docs/benchmarks.md,
+    // "Mapping"): against 0.25 m / 27 / 1e-3 they score a higher held-out AUC on every split at
+    // about 0.7x the cost per scan (a point reaches 9 hinges instead of 13). A kernel cut off at
+    // c leaves p a step of about c * |w| where it ends: 2 % keeps that under 0.03 (5 % was a
+    // little cheaper and left 0.06). The explorer keeps the smoother 0.25 m kernel
+    // (Explorer::Config()).
+    double hinge_spacing_m = 0.2;     ///< lattice spacing of the hinge points
+    double gamma = 50.0;              ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma) = 0.1 m)
+    /// Kernel values below this are 0 (sparsity); in (0, 1). Kernel radius with the defaults
+    /// r_c = sqrt(ln 50 / 50) = 0.280 m.
+    double kernel_cutoff = 0.02;
     double prior_variance = 10.0;     ///< initial variance of every weight (1e4 overfits, see notes),
                                       ///< in [kMinWeightVariance, kMaxWeightVariance]
     /// Add the constant feature 1 (its own weight). Off by default: see "Unseen space reads

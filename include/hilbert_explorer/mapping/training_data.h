@@ -68,7 +68,10 @@ class ScanToTrainingData {
   struct Config {
     double min_range_m = 0.0;              ///< ranges below max(this, scan.range_min_m) are dropped
     double max_range_m = 30.0;             ///< usable range; longer beams count as no-return
-    double free_sample_spacing_m = 1.0;    ///< one free point per this much beam length (>= 1 per beam)
+    /// One free point per this much beam length (>= 1 per beam). 1.5 m: the same held-out AUC as
+    /// 1 m and 0.5 m on the Intel log (many scans see every stretch) at less cost; a single scan
+    /// then reads free only near its points (the explorer uses 0.5 m for that reason).
+    double free_sample_spacing_m = 1.5;
     bool free_space_from_no_return = true; ///< use no-return beams as free space up to max_range_m
     FreePointPlacement free_point_placement = FreePointPlacement::kShifted;
     std::uint64_t seed = 1;                ///< of the offsets (kShifted only)
