@@ -110,7 +110,8 @@ class SparseBhm {
     int em_iterations = 1;            ///< variational EM iterations per scan (>= 1)
     int cg_max_iterations = 50;       ///< cap on conjugate-gradient iterations per EM iteration
     /// Stop CG when |r| <= tol * |b|. 1e-4: on the Intel log the held-out AUC equals that of 1e-6
-    /// to 5 decimals (0.98153) with 4.6 instead of 8.0 CG iterations per scan (docs/benchmarks.md).
+    /// to 5 decimals (0.98153, the earlier 0.25 m kernel) with 4.6 instead of 8.0 CG iterations per
+    /// scan (docs/benchmarks.md).
     double cg_relative_tolerance = 1e-4;
     int block_size_hinges = 16;       ///< hinges per block side (memory granularity)
     /// Throws std::invalid_argument naming the bad field.
