@@ -1,6 +1,7 @@
 #include "hilbert_explorer/mapping/hinge_selector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -83,6 +84,64 @@ double distanceToHull(const Point2& p, const std::vector<Edge>& edges, const std
   bool inside = true;
   for (const Edge& e : edges) inside = inside && e.ex * (p.y_m - e.ay) - e.ey * (p.x_m - e.ax) >= 0.0;
   return inside ? 0.0 : distanceToConvex(p, v);
+}
+
+// Points deeper than this inside the octagon of extreme points (hullCandidates) are left out of the
+// hull: far more than the float round-off of OpenCV's hull (about 1e-5 m at 40 m from the sensor).
+constexpr double kOctagonInsetM = 1e-3;
+
+// The points that can be hull vertices or lie near the hull's boundary, in their order: those not
+// deeper than kOctagonInsetM inside the convex polygon of the extreme points in 8 directions
+// (x, x + y, y, y - x, and their opposites; Akl-Toussaint). That polygon's corners are points of
+// the set, so it lies inside the hull: the hull of the candidates is the hull of all points, and a
+// point left out is inside it by at least the inset, so it adds nothing to the round-off excess
+// either. Most of a scan's free points are left out. O(N).
+std::vector<Point2> hullCandidates(const std::vector<Point2>& pts) {
+  if (pts.size() < 16) return pts;
+  // Extreme points in CCW order of their directions: +x, +x+y, +y, -x+y, -x, -x-y, -y, +x-y.
+  std::array<std::size_t, 8> ext{};
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t n = 0; n < pts.size(); ++n) {
+    const double x = pts[n].x_m, y = pts[n].y_m;
+    const std::array<double, 8> v{x, x + y, y, y - x, -x, -x - y, -y, x - y};
+    for (std::size_t d = 0; d < 8; ++d) {
+      if (v[d] > best[d]) {
+        best[d] = v[d];
+        ext[d] = n;
+      }
+    }
+  }
+  std::vector<Point2> oct;
+  for (const std::size_t n : ext) {
+    if (oct.empty() || pts[n].x_m != oct.back().x_m || pts[n].y_m != oct.back().y_m) oct.push_back(pts[n]);
+  }
+  while (oct.size() > 1 && oct.front().x_m == oct.back().x_m && oct.front().y_m == oct.back().y_m) oct.pop_back();
+  if (oct.size() < 3 || !(signedArea(oct) > 0.0)) return pts;
+  for (std::size_t k = 0; k < oct.size(); ++k) {  // convex, counter-clockwise (ties cannot break it; checked)
+    if (cross(oct[k], oct[(k + 1) % oct.size()], oct[(k + 2) % oct.size()]) < 0.0) return pts;
+  }
+  // Inward-facing half-planes of the octagon's edges, shifted inwards by the inset.
+  struct HalfPlane {
+    double nx, ny, c;  // inside by more than the inset: nx * x + ny * y > c
+  };
+  std::vector<HalfPlane> planes;
+  for (std::size_t k = 0; k < oct.size(); ++k) {
+    const Point2& a = oct[k];
+    const Point2& b = oct[(k + 1) % oct.size()];
+    const double ex = b.x_m - a.x_m, ey = b.y_m - a.y_m, len = std::hypot(ex, ey);
+    if (!(len > 0.0)) continue;
+    const double nx = -ey / len, ny = ex / len;  // the interior is on the left of a CCW edge
+    planes.push_back({nx, ny, nx * a.x_m + ny * a.y_m + kOctagonInsetM});
+  }
+  std::vector<Point2> out;
+  out.reserve(pts.size() / 2);
+  for (const Point2& p : pts) {
+    bool deep = true;
+    for (const HalfPlane& h : planes) deep = deep && h.nx * p.x_m + h.ny * p.y_m > h.c;
+    if (!deep) out.push_back(p);
+  }
+  return out;
 }
 
 // Outward normal angle of the CCW edge a -> b (the interior is on its left).
@@ -376,10 +435,11 @@ HingeSelection HingeSelector::select(const std::vector<LabelledPoint>& points, c
     sel.selection_region = ConvexRegion::box(x0, y0, x1, y1, sel.margin_m);
     sel.reprediction_region = ConvexRegion::box(x0, y0, x1, y1, reach + kernel_radius_m_ + kRegionSlackM);
   } else {
-    const std::vector<Point2> hull = convexHullCcw(pts, origin);
+    const std::vector<Point2> candidates = hullCandidates(pts);
+    const std::vector<Point2> hull = convexHullCcw(candidates, origin);
     const std::vector<Edge> hull_edges = edgesOf(hull);
     double excess = 0.0;  // float round-off of OpenCV's hull, measured in double
-    for (const Point2& p : pts) excess = std::max(excess, distanceToHull(p, hull_edges, hull));
+    for (const Point2& p : candidates) excess = std::max(excess, distanceToHull(p, hull_edges, hull));
     sel.margin_m = margin_m_ + excess + kRegionSlackM;
     sel.selection_region = ConvexRegion::enlargedHull(hull, sel.margin_m, config_.max_arc_step_rad);
     sel.reprediction_region = ConvexRegion::enlargedHull(hull, reach + excess + kernel_radius_m_ + kRegionSlackM,

@@ -39,8 +39,10 @@
 /// round-off, ~1e-6 m) is added to the margin, so the guarantees above hold exactly.
 ///
 /// ## Complexity
-/// select(): O(N log N) for the hull of N points, O(N V) for the check (V hull vertices), plus
-/// O(R V) for the R lattice rows of the region. isSelected(): O(1).
+/// select(): O(N) to leave out the points deep inside the polygon of the extreme points in eight
+/// directions (they cannot change the hull: most of a scan's free points), then O(C log C) for the
+/// hull of the C others, O(C V) for the check (V hull vertices), plus O(R V) for the R lattice rows
+/// of the region. isSelected(): O(1).
 
 #include <cstddef>
 #include <cstdint>
