@@ -213,6 +213,46 @@ TEST(HingeSelector, HullRegionBracketsTheExactEnlargedHull) {
   EXPECT_GT(reached, 100u);
 }
 
+// Clouds whose points lie mostly inside the hull (left out before OpenCV's hull is taken), all on
+// it (a circle), on a lattice (ties in every extreme direction), or in a thin sliver: the region
+// still brackets the oracle's exact enlarged hull of all the points.
+TEST(HingeSelector, ManyPointCloudsOfEveryShapeGiveTheOraclesHull) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<he::LabelledPoint>> clouds(4);
+  for (int k = 0; k < 400; ++k) clouds[0].push_back({3.0 + 2.5 * u(rng), -1.0 + 1.5 * u(rng), k % 2 == 0});
+  for (int k = 0; k < 300; ++k) {
+    const double a = 2.0 * kPi * k / 300.0;
+    clouds[1].push_back({1.0 + 2.0 * std::cos(a), 2.0 + 2.0 * std::sin(a), true});
+  }
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 12; ++j) clouds[2].push_back({-2.0 + 0.25 * i, 0.5 + 0.25 * j, false});
+  }
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.5 * (u(rng) + 1.0);
+    clouds[3].push_back({-3.0 + 6.0 * t, 1.0 + 0.7 * t + 1e-3 * u(rng), true});
+  }
+  const auto s = selector(he::HingeSelectionMode::kHull);
+  const double m = s.marginM(), outer = m / std::cos(0.5 * s.config().max_arc_step_rad);
+  for (std::size_t c = 0; c < clouds.size(); ++c) {
+    const he::HingeSelection sel = s.select(clouds[c], {0.0, 0.0});
+    const std::vector<he::Point2> hull = oracleHull(positions(clouds[c]));
+    EXPECT_LT(sel.margin_m - m, 1e-5) << "cloud " << c;  // the round-off excess stays tiny
+    std::size_t inside = 0;
+    forLatticeAround(sel.selection_region, bhmConfig().hinge_spacing_m, 1.0, [&](const he::HingeIndex& h, const he::Point2& p) {
+      const double d = hullDist(p, hull);
+      if (d <= m - kBoundaryTolM) {
+        EXPECT_TRUE(sel.isSelected(h)) << "cloud " << c << ": inside the enlarged hull: " << h.i << "," << h.j;
+        ++inside;
+      }
+      if (d > outer + kBoundaryTolM) {
+        EXPECT_FALSE(sel.isSelected(h)) << "cloud " << c << ": beyond it: " << h.i << "," << h.j;
+      }
+    });
+    EXPECT_GT(inside, 20u) << "cloud " << c;
+  }
+}
+
 TEST(HingeSelector, RepredictionRegionCoversEveryInfluencedCell) {
   // A cell's prediction can change if it lies within r_c of a hinge within r_c of a point: within
   // 2 r_c of a point. Every such cell centre must be in the re-prediction region.
