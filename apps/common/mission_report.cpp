@@ -63,6 +63,10 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["path_m"] = r.path_m;
   j["time_s"] = r.time_s;
   j["collisions"] = r.collisions;
+  j["collision_events"] = nlohmann::json::array();
+  for (const auto& e : r.collision_events) {
+    j["collision_events"].push_back({{"time_s", e.time_s}, {"pose", {e.pose.x_m, e.pose.y_m, e.pose.theta_rad}}});
+  }
   j["min_clearance_m"] = r.min_clearance_m;
   j["path_m_90"] = optional(r.path_m_90);
   j["path_m_95"] = optional(r.path_m_95);

@@ -189,7 +189,9 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
       next_traj_s += kTrajectoryPeriodS;
     }
     if (config_.faults.obstacle_count > 0) maybeAddObstacle();
+    const std::size_t collisions_before = sim_.collisionCount();
     const Simulation::StepResult r = sim_.step(cmd);
+    if (sim_.collisionCount() > collisions_before) result_.collision_events.push_back({sim_.timeS(), sim_.pose()});
     if (r.scan) deliver(std::move(*r.scan));
     result_.min_clearance_m =
         std::min(result_.min_clearance_m, discClearance(sim_.world(), sim_.pose().position(), radius, kClearanceCapM));

@@ -143,6 +143,15 @@ TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
   };
   const he::MissionResult without = mission(false);
   EXPECT_GE(without.collisions, 1u) << "the speck the check is for";
+  // Each collision is logged where and when it began: on the robot's path, within the mission.
+  ASSERT_EQ(without.collision_events.size(), without.collisions);
+  for (const auto& e : without.collision_events) {
+    EXPECT_GT(e.time_s, 0.0);
+    EXPECT_LE(e.time_s, without.time_s);
+    double nearest_m = 1e9;
+    for (const auto& t : without.trajectory) nearest_m = std::min(nearest_m, std::hypot(t.pose.x_m - e.pose.x_m, t.pose.y_m - e.pose.y_m));
+    EXPECT_LT(nearest_m, 0.5);  // trajectory samples are 0.25 s apart, at most 0.5 m/s
+  }
   const he::MissionResult with = mission(true);
   EXPECT_EQ(with.collisions, 0u);
   EXPECT_GE(with.hit_stops, 1u);

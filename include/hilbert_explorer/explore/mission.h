@@ -88,6 +88,13 @@ struct MissionResult {
   double path_m = 0.0;
   double time_s = 0.0;
   std::size_t collisions = 0;
+  /// Where and when each collision event began (simulated s; the robot's pose after the step
+  /// that collided), in order: what a user looks at first.
+  struct CollisionEvent {
+    double time_s = 0.0;
+    Pose2 pose;
+  };
+  std::vector<CollisionEvent> collision_events;
   std::size_t steps = 0;
   std::size_t scans = 0, scans_integrated = 0;
   /// Path length and time when coverage first reached 90 / 95 / 99 % (unset if never).
