@@ -91,6 +91,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["recoveries"] = r.recoveries;
   j["approaches"] = r.approaches;
   j["hit_stops"] = r.hit_stops;
+  j["stalls"] = r.stalls;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
   j["coverage_target"] = config.coverage_target;
@@ -150,6 +151,7 @@ nlohmann::json faultsSummary(const MissionResult& r, const MissionConfig& config
                {"recoveries", r.recoveries},
                {"approaches", r.approaches},
                {"hit_stops", r.hit_stops},
+               {"stalls", r.stalls},
                {"blacklisted_goals", r.blacklisted_goals},
                {"collisions", r.collisions},
                {"min_clearance_m", r.min_clearance_m}};

@@ -169,6 +169,12 @@ std::vector<ConfigKey> makeKeys() {
                       [](MissionConfig& c) -> bool& { return c.explorer.no_return_stops_at_known_walls; }));
   k.push_back(integer<int>("explorer.max_recoveries", "recovery and approach moves in a row before the explorer stops",
                            [](MissionConfig& c) -> int& { return c.explorer.max_recoveries; }));
+  k.push_back(dbl("explorer.stall_timeout_s", "a command held this long without motion is a stall (0: never)",
+                  [](MissionConfig& c) -> double& { return c.explorer.stall_timeout_s; }));
+  k.push_back(dbl("explorer.stall_min_speed_mps", "slower commands are not watched for a stall",
+                  [](MissionConfig& c) -> double& { return c.explorer.stall_min_speed_mps; }));
+  k.push_back(dbl("explorer.stall_max_motion_m", "less motion than this over the stall timeout is none",
+                  [](MissionConfig& c) -> double& { return c.explorer.stall_max_motion_m; }));
   k.push_back(dbl("explorer.approach_min_gain_m", "an approach move must bring unreachable frontiers this much nearer",
                   [](MissionConfig& c) -> double& { return c.explorer.approach_min_gain_m; }));
   k.push_back(dbl("explorer.blacklist_radius_m", "", [](MissionConfig& c) -> double& { return c.explorer.blacklist_radius_m; }));

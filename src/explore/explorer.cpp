@@ -118,6 +118,10 @@ void Explorer::Config::validate() const {
   requirePositive("Explorer::Config::recovery_radius_m", recovery_radius_m);
   requireField(max_recoveries >= 1, "Explorer::Config::max_recoveries", ">= 1", max_recoveries);
   requirePositive("Explorer::Config::approach_min_gain_m", approach_min_gain_m);
+  requireField(stall_timeout_s >= 0.0 && std::isfinite(stall_timeout_s), "Explorer::Config::stall_timeout_s", ">= 0 and finite",
+               stall_timeout_s);
+  requirePositive("Explorer::Config::stall_min_speed_mps", stall_min_speed_mps);
+  requirePositive("Explorer::Config::stall_max_motion_m", stall_max_motion_m);
   requireNonNegative("Explorer::Config::new_obstacle_range_m", new_obstacle_range_m);
   requireField(new_obstacle_min_beams >= 1, "Explorer::Config::new_obstacle_min_beams", ">= 1", new_obstacle_min_beams);
   requireNonNegative("Explorer::Config::new_obstacle_min_interval_s", new_obstacle_min_interval_s);
@@ -547,6 +551,33 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   // On the explorer's grids (header: "Same measurements, same run").
   const Pose2 pose = onGrid(measured_pose);
   const double time_s = onClock(measured_time_s);
+  return watchForStall(pose, time_s, steer(pose, time_s));
+}
+
+VelocityCommand Explorer::watchForStall(const Pose2& pose, double time_s, const VelocityCommand& cmd) {
+  if (config_.stall_timeout_s <= 0.0 || finished_ || std::abs(cmd.v_mps) < config_.stall_min_speed_mps) {
+    stall_watch_ = false;
+    return cmd;
+  }
+  if (!stall_watch_ || distance(pose.position(), stall_watch_pose_.position()) >= config_.stall_max_motion_m) {
+    stall_watch_ = true;  // (re)start the watch here: the robot moves, or has just been told to
+    stall_watch_s_ = time_s;
+    stall_watch_pose_ = pose;
+    return cmd;
+  }
+  if (time_s - stall_watch_s_ < config_.stall_timeout_s - kTieTimeS) return cmd;
+  // Held without motion: something the map does not hold is in the way. Mark it where the disc
+  // would go, stop, and plan again.
+  ++stalls_;
+  stall_watch_ = false;
+  const double ahead_m = std::copysign(config_.view.robot_radius_m + 0.5 * config_.map.map.resolution_m, cmd.v_mps);
+  const Point2 contact{pose.x_m + ahead_m * std::cos(pose.theta_rad), pose.y_m + ahead_m * std::sin(pose.theta_rad)};
+  if (marks_.emplace(markKey(contact, config_.map.map.resolution_m), newest_stamp_s_).second) ++marks_made_;
+  replan_now_ = true;
+  return {};
+}
+
+VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
   bool due = !plan_ || replan_now_ || time_s - last_cycle_s_ >= config_.check_period_s - kTieTimeS;
   if (plan_ && follower_) {
     if (follower_->done()) due = true;

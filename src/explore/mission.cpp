@@ -211,6 +211,7 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   result_.recoveries = explorer_.recoveries();
   result_.approaches = explorer_.approaches();
   result_.hit_stops = explorer_.hitStops();
+  result_.stalls = explorer_.stalls();
   result_.blacklisted_goals = explorer_.blacklist().points.size();
   result_.paths_blocked = explorer_.pathsBlocked();
   result_.new_obstacle_scans = explorer_.newObstacleScans();

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "explore/explore_worlds.h"
+#include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/explorer.h"
 #include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/explore/planners.h"
@@ -159,3 +160,49 @@ TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
 }
 
 }  // namespace
+
+// A robot that does not move although it is told to (a bumper, a wheel against something no
+// sensor saw) stops within the stall timeout, marks the point just beyond its disc ahead, and
+// plans again; one that moves as told is never taken for stalled. The same scans and commands in
+// both, from a corridor whose frontier lies beyond the laser's range.
+TEST(Explorer, ARobotThatDoesNotMoveAsToldStopsAndMarksWhatIsAhead) {
+  const auto world = paintWorld(30.0, 6.0, {{0.5, 1.0, 29.5, 5.0}});
+  const auto run = [&](bool frozen, he::Pose2* last_pose) {
+    he::MissionConfig mc = he::fitExplorerToRobot(he::MissionConfig());
+    he::Explorer ex(mc.explorer, he::makePlanner("nearest-frontier", mc.planners, mc.explorer.limits));
+    he::Simulation sim(world, he::Pose2{2.0, 3.0, 0.0}, mc.sim);
+    ex.addScan(sim.scan());
+    he::Pose2 pose = sim.pose();
+    double first_stall_s = -1.0, told_s = -1.0;
+    for (int step = 0; step < 60 && !ex.finished(); ++step) {  // 3 s at the simulator's 0.05 s
+      const double t = step * mc.sim.dt_s;
+      const std::size_t before = ex.stalls();
+      const he::VelocityCommand cmd = ex.update(pose, t);
+      if (told_s < 0.0 && std::abs(cmd.v_mps) >= mc.explorer.stall_min_speed_mps) told_s = t;
+      if (ex.stalls() > before && first_stall_s < 0.0) {
+        first_stall_s = t;
+        EXPECT_EQ(cmd.v_mps, 0.0) << "a stall stops the robot";
+      }
+      if (!frozen) pose = he::integrateUnicycle(pose, cmd.v_mps, cmd.omega_radps, mc.sim.dt_s);
+      if (step % 2 == 1) {
+        he::LaserScan s = he::LaserScanner(mc.sim.scanner).scan(*world, pose, t);
+        ex.addScan(s);
+      }
+    }
+    *last_pose = pose;
+    EXPECT_GE(told_s, 0.0) << "the robot was told to drive";
+    if (frozen) {
+      EXPECT_GE(ex.stalls(), 1u);
+      EXPECT_GE(first_stall_s - told_s, mc.explorer.stall_timeout_s - 1e-9);
+      EXPECT_LE(first_stall_s - told_s, mc.explorer.stall_timeout_s + 2.0 * mc.sim.dt_s);
+      bool marked = false;  // a mark just beyond the disc, in front of the robot (it faced +x)
+      for (const he::Point2& m : ex.obstacleMarks()) marked = marked || (m.x_m > 2.1 && m.x_m < 2.45 && std::abs(m.y_m - 3.0) < 0.2);
+      EXPECT_TRUE(marked);
+    }
+    return ex.stalls();
+  };
+  he::Pose2 frozen_pose, moving_pose;
+  EXPECT_GE(run(true, &frozen_pose), 1u);
+  EXPECT_EQ(run(false, &moving_pose), 0u);
+  EXPECT_GT(moving_pose.x_m, 2.5);  // it drove towards the frontier
+}

@@ -94,6 +94,13 @@
 ///   at least `approach_min_gain_m` nearer than the robot is (the next scans see the frontier
 ///   from there; one distance transform, O(view cells)); else recovery moves as above. Up to
 ///   `max_recoveries` of either in a row, each followed by a fresh look.
+/// - The robot does not move although it is told to (a bumper, a wheel against something no sensor
+///   saw: in the simulator, a collision): a command of at least `stall_min_speed_mps` forwards or
+///   backwards held for `stall_timeout_s` while the measured pose moved less than
+///   `stall_max_motion_m` is a stall. The point just beyond the disc in the direction of travel
+///   becomes an obstacle mark (like a new obstacle's, expiring after `new_obstacle_memory_s`
+///   without a hit), the robot stops and the next step replans, so it turns away instead of
+///   pushing on until the goal's progress timeout. Counted in stalls(). O(1) per step.
 /// - The planner reports nothing reachable left (and those retries are used up): the explorer
 ///   stops ("no_frontiers").
 ///
@@ -141,6 +148,9 @@ class Explorer {
     double blacklist_radius_m = 0.75;       ///< > 0
     double recovery_radius_m = 1.0;         ///< > 0
     int max_recoveries = 10;                ///< >= 1
+    double stall_timeout_s = 1.0;           ///< >= 0: a command held this long without motion is a stall (0: never)
+    double stall_min_speed_mps = 0.05;      ///< > 0: commands slower than this are not watched
+    double stall_max_motion_m = 0.02;       ///< > 0: less motion than this over the timeout is none
     /// An approach move (file comment, "Never stuck") must bring the robot at least this much
     /// nearer to the unreachable frontiers, m; > 0.
     double approach_min_gain_m = 0.3;
@@ -222,6 +232,8 @@ class Explorer {
   std::size_t recoveries() const { return total_recoveries_; }
   /// Steps the raw-hit check (file comment) slowed, turned or stopped the robot.
   std::size_t hitStops() const { return hit_stops_; }
+  /// Stalls (file comment, "Never stuck"): commands held without motion.
+  std::size_t stalls() const { return stalls_; }
   /// Of those, approach moves towards frontiers no path reached.
   std::size_t approaches() const { return approaches_; }
   /// Cycles that found the remaining path of the plan blocked (a new obstacle, or the map changed
@@ -300,6 +312,15 @@ class Explorer {
   /// Hits within hit_safety_range_m of the sensor, of the newest and the one before.
   std::vector<Point2> safety_hits_, previous_safety_hits_;
   std::size_t hit_stops_ = 0;
+  /// The stall watch: since when (explorer clock) and from where a watched command is held.
+  bool stall_watch_ = false;
+  double stall_watch_s_ = 0.0;
+  Pose2 stall_watch_pose_;
+  std::size_t stalls_ = 0;
+  /// The command to give at `pose` (on the explorer's grids), before the stall watch.
+  VelocityCommand steer(const Pose2& pose, double time_s);
+  /// Watches `cmd` for a stall (file comment) and returns what to give instead: `cmd`, or a stop.
+  VelocityCommand watchForStall(const Pose2& pose, double time_s, const VelocityCommand& cmd);
   std::unordered_map<std::int64_t, double> hit_marks_;  ///< fused-map cell key -> stamp of the stop (markHits)
   std::size_t safety_stops_ = 0;
   std::size_t paths_blocked_ = 0;

@@ -106,6 +106,7 @@ struct MissionResult {
   std::size_t safety_stops = 0, recoveries = 0, blacklisted_goals = 0;
   std::size_t approaches = 0;  ///< of the recoveries, approach moves (Explorer::approaches())
   std::size_t hit_stops = 0;   ///< of the safety interventions, those for a raw laser hit (Explorer::hitStops())
+  std::size_t stalls = 0;      ///< commands held without motion (Explorer::stalls())
   std::size_t paths_blocked = 0;       ///< Explorer::pathsBlocked
   std::size_t new_obstacle_scans = 0;  ///< Explorer::newObstacleScans
   /// The closest the robot's disc came to a solid cell of the (current) world over the run, after
