@@ -93,7 +93,7 @@ class SparseBhm {
   struct Config {
     // The kernel defaults were chosen on the Intel log's random-point protocol (docs/benchmarks.md,
     // "Mapping"): against 0.25 m / 27 / 1e-3 they score a higher held-out AUC on every split at
-    // about 0.7x the cost per scan (a point reaches 9 hinges instead of 13). A kernel cut off at
+    // about 0.7x the cost per scan (a point reaches about 6 hinges instead of 13). A kernel cut off at
     // c leaves p a step of about c * |w| where it ends: 2 % keeps that under 0.03 (5 % was a
     // little cheaper and left 0.06). The explorer keeps the smoother 0.25 m kernel
     // (Explorer::Config()).
