@@ -71,8 +71,10 @@ done
 /usr/bin/python3 - "$out" "${HE_HULL_RUNS:-5}" <<'PY'
 import json, statistics, sys
 out, n = sys.argv[1], int(sys.argv[2])
-for tag, label in (("default", "0.2 m / 50 / 0.02, 1.5 m (defaults)"), ("earlier", "0.25 m / 27 / 0.001, 1 m (earlier defaults)")):
+for tag, name in (("default", "defaults"), ("earlier", "earlier defaults")):
     runs = [json.load(open(f"{out}/hull_{tag}_{k}.json")) for k in range(1, n + 1)]
+    c = runs[0]["config"]  # the label from what was run, so it cannot go stale
+    label = f"{c['hinge_spacing_m']:g} m / {c['gamma']:g} / {c['kernel_cutoff']:g}, {c['free_sample_spacing_m']:g} m ({name})"
     h = [r["modes"]["hull"]["per_scan_total"]["run"]["median_ms"] for r in runs]
     o = [r["octomap"]["insert_point_cloud"]["median_ms"] for r in runs]
     ratio = [a / b for a, b in zip(h, o)]

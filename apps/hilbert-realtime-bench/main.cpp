@@ -242,7 +242,7 @@ int run(int argc, char** argv) {
   report["held_out"] = {{"every", holdout_every}, {"test_points", test_points.size()}, {"points", holdout_points},
                         {"seed", held_cfg.seed}};
   report["config"] = {{"hinge_spacing_m", cfg.bhm.hinge_spacing_m}, {"gamma", cfg.bhm.gamma},
-                      {"kernel_radius_m", cfg.bhm.cutoffRadius()}, {"map_resolution_m", cfg.map.resolution_m},
+                      {"kernel_cutoff", cfg.bhm.kernel_cutoff}, {"kernel_radius_m", cfg.bhm.cutoffRadius()}, {"map_resolution_m", cfg.map.resolution_m},
                       {"max_range_m", cfg.training.max_range_m}, {"no_return", no_return},
                       {"free_sample_spacing_m", cfg.training.free_sample_spacing_m}, {"free_points", free_points},
                       {"use_bias", cfg.bhm.use_bias}};

@@ -171,6 +171,7 @@ TEST(Explorer, ARobotThatDoesNotMoveAsToldStopsAndMarksWhatIsAhead) {
     he::MissionConfig mc = he::fitExplorerToRobot(he::MissionConfig());
     he::Explorer ex(mc.explorer, he::makePlanner("nearest-frontier", mc.planners, mc.explorer.limits));
     he::Simulation sim(world, he::Pose2{2.0, 3.0, 0.0}, mc.sim);
+    he::LaserScanner laser(mc.sim.scanner);
     ex.addScan(sim.scan());
     he::Pose2 pose = sim.pose();
     double first_stall_s = -1.0, told_s = -1.0;
@@ -184,10 +185,7 @@ TEST(Explorer, ARobotThatDoesNotMoveAsToldStopsAndMarksWhatIsAhead) {
         EXPECT_EQ(cmd.v_mps, 0.0) << "a stall stops the robot";
       }
       if (!frozen) pose = he::integrateUnicycle(pose, cmd.v_mps, cmd.omega_radps, mc.sim.dt_s);
-      if (step % 2 == 1) {
-        he::LaserScan s = he::LaserScanner(mc.sim.scanner).scan(*world, pose, t);
-        ex.addScan(s);
-      }
+      if (step % 2 == 1) ex.addScan(laser.scan(*world, pose, t));
     }
     *last_pose = pose;
     EXPECT_GE(told_s, 0.0) << "the robot was told to drive";
