@@ -97,7 +97,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["coverage_target"] = config.coverage_target;
   j["max_time_s"] = config.max_time_s;
   std::map<std::string, int> decisions;
-  for (const auto& c : r.cycles) ++decisions[c.decision];
+  for (const auto& c : r.cycles) ++decisions[toString(c.decision)];
   j["decisions"] = decisions;
   j["faults"] = faultsSummary(r, config);
   return j;
@@ -182,7 +182,7 @@ std::string cyclesCsv(const MissionResult& r) {
   os << "time_s,scans,map_ms,view_ms,plan_ms,total_ms,cpu_ms,decision,frontiers\n";
   for (const auto& c : r.cycles) {
     os << num(c.time_s) << ',' << c.scans << ',' << num(c.map_ms) << ',' << num(c.view_ms) << ',' << num(c.plan_ms) << ','
-       << num(c.totalMs()) << ',' << num(c.cpu_ms) << ',' << c.decision << ',' << c.frontiers << '\n';
+       << num(c.totalMs()) << ',' << num(c.cpu_ms) << ',' << toString(c.decision) << ',' << c.frontiers << '\n';
   }
   return os.str();
 }

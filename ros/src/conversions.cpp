@@ -258,7 +258,7 @@ visualization_msgs::MarkerArray planMarkers(const he::Plan* plan, const std::vec
       strip("first_action", 0, arcOf(*tree, tree->best_trajectory.front()), 2.0 * style.path_width_m, rgba(1.0f, 0.1f, 0.1f));
     }
   }
-  if (plan != nullptr && plan->mode != "local") {
+  if (plan != nullptr && plan->mode != he::PlanMode::kLocal) {
     strip("global_path", 0, plan->path, style.path_width_m, rgba(0.2f, 0.4f, 1.0f));
   }
   for (std::size_t i = 0; i < frontiers.size(); ++i) {

@@ -182,7 +182,7 @@ ExplorerNode::ScanOutcome ExplorerNode::processScan(const PendingScan& scan) {
 }
 
 bool ExplorerNode::controlStep(const ros::Time& pose_stamp, double time_s, geometry_msgs::Twist* cmd_out) {
-  if (explorer_.scansIntegrated() == 0) return false;  // nothing mapped yet: nothing to plan on
+  if (explorer_.counters().scans_integrated == 0) return false;  // nothing mapped yet: nothing to plan on
   geometry_msgs::TransformStamped T;
   try {
     // Wait for the pose at `pose_stamp` in wall time: tf2's own timeout sleeps in ROS time, which
@@ -236,7 +236,7 @@ bool ExplorerNode::controlStep(const ros::Time& pose_stamp, double time_s, geome
 }
 
 void ExplorerNode::postMapSnapshot() {
-  if (explorer_.scansIntegrated() == 0) return;
+  if (explorer_.counters().scans_integrated == 0) return;
   MapSnapshot snap;
   snap.stamp = ros::Time::now();
   const hilbert_explorer::FusedMap& map = explorer_.map().map();
@@ -478,7 +478,7 @@ void ExplorerNode::writeStats() const {
     const hilbert_explorer::Pose2 p = i < cycle_poses_.size() ? cycle_poses_[i] : hilbert_explorer::Pose2{};
     os << (i == 0 ? "\n" : ",\n") << "    {\"time_s\": " << cycles[i].time_s << ", \"x_m\": " << p.x_m << ", \"y_m\": " << p.y_m
        << ", \"theta_rad\": " << p.theta_rad << ", \"scans\": " << cycles[i].scans << ", \"decision\": \""
-       << cycles[i].decision << "\", \"frontiers\": " << cycles[i].frontiers << "}";
+       << he::toString(cycles[i].decision) << "\", \"frontiers\": " << cycles[i].frontiers << "}";
   }
   os << (cycles.empty() ? "]\n}\n" : "\n  ]\n}\n");
   hilbert_explorer::writeFileAtomic(config_.stats_path, os.str());

@@ -164,7 +164,7 @@ he::Plan treePlan() {
   tree->best_trajectory = {1, 4};
   he::Plan plan;
   plan.path = {{0, 0}, {1, -0.5}, {2, -0.5}};
-  plan.mode = "local";
+  plan.mode = he::PlanMode::kLocal;
   plan.tree = tree;
   return plan;
 }
@@ -199,7 +199,7 @@ TEST(Conversions, TreeMarkersDrawEveryArcTheParetoSetAndTheBestTrajectory) {
   EXPECT_EQ(find(a, "frontiers", 1)->points.size(), 1u);
 
   he::Plan global;
-  global.mode = "frontier";
+  global.mode = he::PlanMode::kFrontier;
   global.path = {{0, 0}, {4, 0}, {4, 4}};
   const visualization_msgs::MarkerArray g = hr::planMarkers(&global, {}, "map", ros::Time(4.0));
   ASSERT_NE(find(g, "global_path"), nullptr);

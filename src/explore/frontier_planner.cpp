@@ -125,7 +125,7 @@ PlanOutcome FrontierPlanner::plan(const PlanningContext& context) {
   Plan p;
   p.path = context.paths().pathTo(goal->cell);
   if (p.path.size() < 2) return PlanOutcome::finished();
-  p.mode = "frontier";
+  p.mode = PlanMode::kFrontier;
   p.goal = goal->position;
   p.commit_m = 0.0;
   p.expected_gain = {goal->path_length_m};

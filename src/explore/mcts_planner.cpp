@@ -162,7 +162,7 @@ PlanOutcome MctsPlanner::plan(const PlanningContext& context) {
   if (res.has_action && gain_e >= config_.min_local_gain_nats_m2 && path.size() >= 2 && commit > 0.0) {
     Plan p;
     p.path = std::move(path);
-    p.mode = "local";
+    p.mode = PlanMode::kLocal;
     p.commit_m = commit;
     p.expected_gain = {gain_e, gain_f};
     p.tree = std::move(snapshot);
@@ -171,7 +171,7 @@ PlanOutcome MctsPlanner::plan(const PlanningContext& context) {
 
   // Global move: keep the current one while its frontier is still there and its path is clear.
   const Plan* cur = context.current();
-  if (cur && cur->mode == "frontier" && cur->goal && !context.currentBlocked() &&
+  if (cur && cur->mode == PlanMode::kFrontier && cur->goal && !context.currentBlocked() &&
       frontierNear(context, *cur->goal, config_.vanished_radius_m)) {
     return PlanOutcome::keep();
   }
@@ -180,7 +180,7 @@ PlanOutcome MctsPlanner::plan(const PlanningContext& context) {
   Plan p;
   p.path = context.paths().pathTo(goal->cell);
   if (p.path.size() < 2) return PlanOutcome::finished();
-  p.mode = "frontier";
+  p.mode = PlanMode::kFrontier;
   p.goal = goal->position;
   p.expected_gain = {gain_e, gain_f};
   p.tree = std::move(snapshot);

@@ -2,6 +2,16 @@
 
 namespace hilbert_explorer {
 
+const char* toString(PlanMode mode) {
+  switch (mode) {
+    case PlanMode::kLocal: return "local";
+    case PlanMode::kFrontier: return "frontier";
+    case PlanMode::kApproach: return "approach";
+    case PlanMode::kRecovery: return "recovery";
+  }
+  return "?";
+}
+
 bool GoalBlacklist::contains(const Point2& p) const {
   for (const Point2& q : points) {
     if ((p.x_m - q.x_m) * (p.x_m - q.x_m) + (p.y_m - q.y_m) * (p.y_m - q.y_m) <= radius_m * radius_m) return true;

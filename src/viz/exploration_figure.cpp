@@ -125,10 +125,10 @@ cv::Mat treePanel(const ExplorationScene& s, const FusedMapWindow& w, int panel_
   p.polyline(s.driven, kDriven, 1);
   std::string label = "search tree";
   if (s.plan && s.plan->tree) drawTree(p, *s.plan->tree);
-  if (s.plan && s.plan->mode != "local") {
+  if (s.plan && s.plan->mode != PlanMode::kLocal) {
     p.polyline(s.plan->path, kPlan, 2);
     if (s.plan->goal) cv::drawMarker(p.img, p.px(*s.plan->goal), kFrontier, cv::MARKER_STAR, 14, 2);
-    label = "search tree (no gain: " + s.plan->mode + " move)";
+    label = "search tree (no gain: " + std::string(toString(s.plan->mode)) + " move)";
   }
   drawRobot(p, s);
   title(p.img, label);

@@ -122,7 +122,7 @@ TEST_F(PartlySeen, TheMctsPlannerFollowsSafeArcsOrFallsBackToAFrontier) {
   const he::PlanningContext ctx(view, frontiers, {1.5, 5.0, 0.0}, 0.0, he::PathSearchConfig(), blacklist, nullptr, 0.0, false);
   const he::PlanOutcome out = planner.plan(ctx);
   ASSERT_EQ(out.kind, he::PlanOutcome::Kind::kNewPlan);
-  EXPECT_EQ(out.plan.mode, "local");
+  EXPECT_EQ(out.plan.mode, he::PlanMode::kLocal);
   EXPECT_GT(out.plan.commit_m, 0.0);
   ASSERT_TRUE(out.plan.tree);
   EXPECT_FALSE(out.plan.tree->best_trajectory.empty());

@@ -45,7 +45,7 @@ struct TwoRoomsBehindAWall : ::testing::Test {
       blind.no_return[i] = 1;
     }
     EXPECT_TRUE(ex.addScan(blind));
-    *dropped = ex.noReturnBeamsDropped();
+    *dropped = ex.counters().no_return_beams_dropped;
     return ex.map().map().at(behind_wall.x_m, behind_wall.y_m).p_occupied;
   }
 };
@@ -118,7 +118,7 @@ TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) 
   EXPECT_TRUE(sim_driven.finished() && ros_driven.finished());
   EXPECT_EQ(sim_driven.stopReason(), ros_driven.stopReason());
   EXPECT_EQ(sim_driven.cycles().size(), ros_driven.cycles().size());
-  EXPECT_EQ(sim_driven.scansIntegrated(), ros_driven.scansIntegrated());
+  EXPECT_EQ(sim_driven.counters().scans_integrated, ros_driven.counters().scans_integrated);
   const he::Point2 probe{8.0, 4.0};  // in the second room: seen, and the same bits
   EXPECT_LT(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, he::MapViewConfig().free_max_p);
   EXPECT_EQ(sim_driven.map().map().at(probe.x_m, probe.y_m).p_occupied, ros_driven.map().map().at(probe.x_m, probe.y_m).p_occupied);
@@ -177,10 +177,10 @@ TEST(Explorer, ARobotThatDoesNotMoveAsToldStopsAndMarksWhatIsAhead) {
     double first_stall_s = -1.0, told_s = -1.0;
     for (int step = 0; step < 60 && !ex.finished(); ++step) {  // 3 s at the simulator's 0.05 s
       const double t = step * mc.sim.dt_s;
-      const std::size_t before = ex.stalls();
+      const std::size_t before = ex.counters().stalls;
       const he::VelocityCommand cmd = ex.update(pose, t);
       if (told_s < 0.0 && std::abs(cmd.v_mps) >= mc.explorer.stall_min_speed_mps) told_s = t;
-      if (ex.stalls() > before && first_stall_s < 0.0) {
+      if (ex.counters().stalls > before && first_stall_s < 0.0) {
         first_stall_s = t;
         EXPECT_EQ(cmd.v_mps, 0.0) << "a stall stops the robot";
       }
@@ -190,14 +190,14 @@ TEST(Explorer, ARobotThatDoesNotMoveAsToldStopsAndMarksWhatIsAhead) {
     *last_pose = pose;
     EXPECT_GE(told_s, 0.0) << "the robot was told to drive";
     if (frozen) {
-      EXPECT_GE(ex.stalls(), 1u);
+      EXPECT_GE(ex.counters().stalls, 1u);
       EXPECT_GE(first_stall_s - told_s, mc.explorer.stall_timeout_s - 1e-9);
       EXPECT_LE(first_stall_s - told_s, mc.explorer.stall_timeout_s + 2.0 * mc.sim.dt_s);
       bool marked = false;  // a mark just beyond the disc, in front of the robot (it faced +x)
       for (const he::Point2& m : ex.obstacleMarks()) marked = marked || (m.x_m > 2.1 && m.x_m < 2.45 && std::abs(m.y_m - 3.0) < 0.2);
       EXPECT_TRUE(marked);
     }
-    return ex.stalls();
+    return ex.counters().stalls;
   };
   he::Pose2 frozen_pose, moving_pose;
   EXPECT_GE(run(true, &frozen_pose), 1u);

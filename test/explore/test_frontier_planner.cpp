@@ -59,7 +59,7 @@ TEST_F(HalfSeenCorridor, APeriodicReplanToTheSameGoalKeepsThePath) {
 TEST_F(HalfSeenCorridor, AGoalWithoutItsFrontierIsReplacedAtOnce) {
   he::FrontierPlanner p = planner();
   he::Plan stale;
-  stale.mode = "frontier";
+  stale.mode = he::PlanMode::kFrontier;
   stale.goal = he::Point2{1.5, 2.0};  // explored: no frontier cell near it
   stale.path = {{2.0, 2.0}, {1.5, 2.0}};
   const he::PlanOutcome out = plan(p, {2.0, 2.0, 0.0}, 0.5, &stale, false);

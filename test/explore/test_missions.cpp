@@ -129,7 +129,7 @@ TEST(Mission, TheDriversClockOriginAndRoundingDoNotChangeTheRun) {
       if (r.scan) feed(*r.scan);
       poses.push_back(sim.pose());
     }
-    return std::make_pair(poses, ex.scansIntegrated());
+    return std::make_pair(poses, ex.counters().scans_integrated);
   };
   const auto [cli, cli_scans] = drive(false);
   const auto [ros, ros_scans] = drive(true);

@@ -4,6 +4,15 @@
 /// robot pose go in, velocity commands come out. The simulator (mission.h) is one driver, the ROS
 /// node the other; planners see neither.
 ///
+/// ## The parts
+/// The explorer is a loop over parts with one job each, as navigation stacks keep their layers
+/// apart: ScanIntake and IntegrationGate (scan_intake.h: input grids, scan health, which scans are
+/// mapped, the no-return filter), ObstacleMemory (obstacle_memory.h: the marks of what the map does
+/// not hold yet), SafetyGovernor (safety_governor.h: the look-ahead on every command), GoalMonitor
+/// (goal_monitor.h: progress and the blacklist), RecoveryPlanner (recovery.h: approach and recovery
+/// moves, when to stop) and StallWatch (stall_watch.h). This class schedules them, runs the planning
+/// cycles and counts what they did (Counters).
+///
 /// ## Per scan: addScan(scan)
 /// The scan is integrated into the real-time Hilbert map (RealTimeHilbertMap::integrate) when the
 /// sensor has moved `integrate_min_travel_m` or turned `integrate_min_turn_rad` since the last
@@ -111,15 +120,20 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "hilbert_explorer/control/pure_pursuit.h"
 #include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/frontiers.h"
+#include "hilbert_explorer/explore/goal_monitor.h"
 #include "hilbert_explorer/explore/map_view.h"
+#include "hilbert_explorer/explore/obstacle_memory.h"
 #include "hilbert_explorer/explore/path_search.h"
 #include "hilbert_explorer/explore/planner.h"
+#include "hilbert_explorer/explore/recovery.h"
+#include "hilbert_explorer/explore/safety_governor.h"
+#include "hilbert_explorer/explore/scan_intake.h"
+#include "hilbert_explorer/explore/stall_watch.h"
 #include "hilbert_explorer/mapping/realtime_hilbert_map.h"
 #include "hilbert_explorer/types.h"
 
@@ -170,6 +184,17 @@ class Explorer {
     void validate() const;
   };
 
+  /// What one planning cycle decided.
+  enum class Decision {
+    kNewLocal,     ///< the planner's new short-horizon plan ("new-local")
+    kNewFrontier,  ///< the planner's new move to a frontier goal ("new-frontier")
+    kKeep,         ///< keep following the current plan
+    kApproach,     ///< an approach move (recovery.h)
+    kRecovery,     ///< a recovery move (recovery.h)
+    kRetry,        ///< nothing to follow; look again next cycle
+    kFinished,     ///< the explorer stopped
+  };
+
   /// What one planning cycle did and cost (milliseconds of wall time, steady clock).
   struct CycleStats {
     double time_s = 0.0;         ///< on the explorer's clock: seconds since its first input
@@ -181,21 +206,30 @@ class Explorer {
     /// The same cycle's CPU time on its thread (map updates + view + plan), ms: its cost on one
     /// core, not inflated by other processes sharing the machine as the wall times are.
     double cpu_ms = 0.0;
-    std::string decision;        ///< "new-local", "new-frontier", "keep", "finished", "recovery"
+    Decision decision = Decision::kKeep;
     std::size_t frontiers = 0;   ///< frontier clusters in the view
   };
 
-  /// What the explorer saw of the scans it received (all of them, integrated or not): what a
-  /// driver's faults look like from here (faults.h injects them in the simulator). O(beams) per scan.
-  struct ScanHealth {
-    std::size_t scans = 0;                   ///< received
-    std::size_t beams = 0;                   ///< received, over all scans
-    std::size_t beams_invalid = 0;           ///< NaN, inf or negative ranges: never trained on
-    std::size_t beams_no_return = 0;         ///< valid ranges flagged as no-return (or at range_max_m)
-    std::size_t scans_other_beam_count = 0;  ///< scans whose beam count is not the first scan's
-    std::size_t scans_out_of_order = 0;      ///< stamped before a scan received earlier
-    double max_lateness_s = 0.0;             ///< the most such a scan was older than the newest one
+  /// What the explorer and its parts did so far.
+  struct Counters {
+    std::size_t scans_received = 0;
+    std::size_t scans_integrated = 0;
+    std::size_t safety_stops = 0;        ///< steps the safety governor slowed, turned or stopped the robot
+    std::size_t hit_stops = 0;           ///< of those, for a raw laser hit (safety_governor.h)
+    std::size_t recoveries = 0;          ///< approach and recovery moves (recovery.h)
+    std::size_t approaches = 0;          ///< of those, approach moves
+    std::size_t stalls = 0;              ///< commands held without motion (stall_watch.h)
+    std::size_t paths_blocked = 0;       ///< cycles that found the rest of the plan's path blocked and replanned
+    /// Scans integrated out of turn because they showed something new in free space near the
+    /// robot (file comment), each followed by a cycle.
+    std::size_t new_obstacle_scans = 0;
+    std::size_t obstacle_marks_made = 0;  ///< new-obstacle and contact marks made (renewals not counted)
+    std::size_t no_return_beams_dropped = 0;  ///< no-return beams not used: they crossed a known wall
+    std::size_t goals_blacklisted = 0;   ///< goals given up after the progress timeout
   };
+
+  /// What the explorer saw of the scans it received (scan_intake.h).
+  using ScanHealth = hilbert_explorer::ScanHealth;
 
   /// Takes ownership of the planner. Throws std::invalid_argument on an invalid config or a null
   /// planner.
@@ -211,9 +245,11 @@ class Explorer {
   /// when one is due. Zero once finished().
   VelocityCommand update(const Pose2& T_map_base, double time_s);
 
-  bool finished() const { return finished_; }
+  bool finished() const { return stop_ != ExplorerStop::kNone; }
+  /// Why it stopped (kNone while it runs).
+  ExplorerStop stop() const { return stop_; }
   /// "no_frontiers" or "stuck" once finished(), else "".
-  const std::string& stopReason() const { return stop_reason_; }
+  std::string stopReason() const { return toString(stop_); }
 
   const RealTimeHilbertMap& map() const { return map_; }
   const FrontierDynamicsMemory& frontierMemory() const { return fd_memory_; }
@@ -224,114 +260,53 @@ class Explorer {
   const Plan* currentPlan() const { return plan_ ? &*plan_ : nullptr; }
   /// Every cycle so far, in order.
   const std::vector<CycleStats>& cycles() const { return cycles_; }
-  const GoalBlacklist& blacklist() const { return blacklist_; }
-  std::size_t scansReceived() const { return scans_received_; }
-  std::size_t scansIntegrated() const { return scans_integrated_; }
-  /// Steps the safety check slowed, turned or stopped the robot.
-  std::size_t safetyStops() const { return safety_stops_; }
-  std::size_t recoveries() const { return total_recoveries_; }
-  /// Steps the raw-hit check (file comment) slowed, turned or stopped the robot.
-  std::size_t hitStops() const { return hit_stops_; }
-  /// Stalls (file comment, "Never stuck"): commands held without motion.
-  std::size_t stalls() const { return stalls_; }
-  /// Of those, approach moves towards frontiers no path reached.
-  std::size_t approaches() const { return approaches_; }
-  /// Cycles that found the remaining path of the plan blocked (a new obstacle, or the map changed
-  /// under it) and replanned.
-  std::size_t pathsBlocked() const { return paths_blocked_; }
-  /// Scans integrated out of turn because they showed something new in free space near the robot
-  /// (see the file comment), each followed by a cycle.
-  std::size_t newObstacleScans() const { return new_obstacle_scans_; }
-  /// The centres of the live obstacle marks (see the file comment; the hit marks too), in no
-  /// particular order.
-  std::vector<Point2> obstacleMarks() const;
-  /// Marks made so far (renewals not counted).
-  std::size_t obstacleMarksMade() const { return marks_made_; }
-  /// No-return beams not used because they crossed a known wall (see the file comment).
-  std::size_t noReturnBeamsDropped() const { return no_return_through_walls_; }
-  const ScanHealth& scanHealth() const { return health_; }
+  const GoalBlacklist& blacklist() const { return goals_.blacklist(); }
+  const Counters& counters() const { return counters_; }
+  /// The centres of the live obstacle marks (obstacle_memory.h), in no particular order.
+  std::vector<Point2> obstacleMarks() const { return obstacles_.centres(); }
+  const ScanHealth& scanHealth() const { return intake_.health(); }
   const Planner& planner() const { return *planner_; }
   const Config& config() const { return config_; }
 
  private:
-  /// A driver's time on the explorer's clock: seconds since the first input, on a 1 us grid.
-  double onClock(double time_s);
   void runCycle(const Pose2& pose, double time_s);
   bool remainingPathBlocked(const Pose2& pose) const;
-  std::size_t markNewObstacles(const LaserScan& scan);
-  /// The no-return beams whose free stretch would cross a cell the view holds occupied.
-  std::vector<std::size_t> noReturnBeamsThroughKnownWalls(const LaserScan& scan) const;
-  std::optional<Plan> recoveryPlan(const PlanningContext& context) const;
-  /// The hits (of safety_hits_) that the unicycle arc from `pose` brings within the robot's disc
-  /// plus hit_safety_margin_m, nearer than they are now; empty when the arc is clear of them.
-  std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
-  /// Whether a point lies in a view cell that is free and not next to a blocked one (true before
-  /// the first view): where the view holds nothing, so a laser hit there is something it lacks.
-  bool inTheOpen(const Point2& p) const;
-  /// Short-lived obstacle marks of `hits` (see the file comment).
-  void markHits(const std::vector<Point2>& hits);
-  /// Towards frontiers no path reaches: see "Never stuck" in the file comment.
-  std::optional<Plan> approachPlan(const PlanningContext& context) const;
   void adopt(Plan plan, const Pose2& pose, double time_s);
+  /// Free points on the robot's footprint around the sensor at `s` (file comment).
+  void addFootprint(TrainingData& td, const Pose2& s) const;
+  /// The command to give at `pose` (on the explorer's grids), before the stall watch.
+  VelocityCommand steer(const Pose2& pose, double time_s);
+  /// The plan and its follower are dropped.
+  void dropPlan();
 
   Config config_;
   std::unique_ptr<Planner> planner_;
   RealTimeHilbertMap map_;
   ScanToTrainingData to_points_;
   FrontierDynamicsMemory fd_memory_;
+  ScanIntake intake_;
+  IntegrationGate gate_;
+  ObstacleMemory obstacles_;
+  SafetyGovernor safety_;
+  GoalMonitor goals_;
+  RecoveryPlanner recovery_;
+  StallWatch stall_watch_;
+  Counters counters_;
   std::unique_ptr<MapView> view_;
   std::optional<FrontierSet> frontiers_;
   std::optional<Plan> plan_;
   std::optional<PurePursuit> follower_;
-  GoalBlacklist blacklist_;
   std::vector<CycleStats> cycles_;
-  std::optional<Pose2> last_integrated_;
-  std::optional<double> clock_origin_s_;  ///< the first input's time: the origin of the explorer's clock
   double map_ms_since_cycle_ = 0.0;
   double map_cpu_ms_since_cycle_ = 0.0;
   std::size_t scans_since_cycle_ = 0;
-  std::size_t scans_received_ = 0, scans_integrated_ = 0;
   double last_cycle_s_ = -1e300;
   bool replan_now_ = false;
-  bool finished_ = false;
-  std::string stop_reason_;
-  /// Progress towards one frontier goal: kept while the goal was current within the last
-  /// progress_timeout_s, so that switching between goals is not progress either.
-  struct GoalProgress {
-    Point2 goal;
-    double best_distance_m = 0.0;  ///< least path to go since the record began
-    double progress_s = 0.0;       ///< when that last shrank by progress_min_m
-    double current_s = 0.0;        ///< when the goal was last the current plan's
-  };
-  /// The record of `goal` (within blacklist_radius_m), fresh or new, updated to `time_s`.
-  GoalProgress& progressOf(const Point2& goal, double distance_m, double time_s);
-  std::vector<GoalProgress> goal_progress_;
-  int recoveries_in_a_row_ = 0;
-  std::size_t total_recoveries_ = 0;
-  std::size_t approaches_ = 0;
-  /// Hits within hit_safety_range_m of the sensor, of the newest and the one before.
-  std::vector<Point2> safety_hits_, previous_safety_hits_;
-  std::size_t hit_stops_ = 0;
-  /// The stall watch: since when (explorer clock) and from where a watched command is held.
-  bool stall_watch_ = false;
-  double stall_watch_s_ = 0.0;
-  Pose2 stall_watch_pose_;
-  std::size_t stalls_ = 0;
-  /// The command to give at `pose` (on the explorer's grids), before the stall watch.
-  VelocityCommand steer(const Pose2& pose, double time_s);
-  /// Watches `cmd` for a stall (file comment) and returns what to give instead: `cmd`, or a stop.
-  VelocityCommand watchForStall(const Pose2& pose, double time_s, const VelocityCommand& cmd);
-  std::unordered_map<std::int64_t, double> hit_marks_;  ///< fused-map cell key -> stamp of the stop (markHits)
-  std::size_t safety_stops_ = 0;
-  std::size_t paths_blocked_ = 0;
-  std::size_t new_obstacle_scans_ = 0;
-  std::size_t marks_made_ = 0;
-  std::size_t no_return_through_walls_ = 0;
-  std::unordered_map<std::int64_t, double> marks_;  ///< fused-map cell key -> stamp of its last hit
+  ExplorerStop stop_ = ExplorerStop::kNone;
   double last_new_obstacle_stamp_s_ = -1e300;
-  ScanHealth health_;
-  std::size_t first_beam_count_ = 0;
-  double newest_stamp_s_ = 0.0;
 };
+
+/// "new-local", "new-frontier", "keep", "approach", "recovery", "retry", "finished".
+const char* toString(Explorer::Decision decision);
 
 }  // namespace hilbert_explorer

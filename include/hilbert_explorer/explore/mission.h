@@ -104,11 +104,11 @@ struct MissionResult {
   std::vector<TrajectorySample> trajectory;
   std::vector<Explorer::CycleStats> cycles;
   std::size_t safety_stops = 0, recoveries = 0, blacklisted_goals = 0;
-  std::size_t approaches = 0;  ///< of the recoveries, approach moves (Explorer::approaches())
-  std::size_t hit_stops = 0;   ///< of the safety interventions, those for a raw laser hit (Explorer::hitStops())
-  std::size_t stalls = 0;      ///< commands held without motion (Explorer::stalls())
-  std::size_t paths_blocked = 0;       ///< Explorer::pathsBlocked
-  std::size_t new_obstacle_scans = 0;  ///< Explorer::newObstacleScans
+  std::size_t approaches = 0;  ///< of the recoveries, approach moves (Explorer::Counters)
+  std::size_t hit_stops = 0;   ///< of the safety interventions, those for a raw laser hit (Explorer::Counters)
+  std::size_t stalls = 0;      ///< commands held without motion (Explorer::Counters)
+  std::size_t paths_blocked = 0;       ///< Explorer::Counters
+  std::size_t new_obstacle_scans = 0;  ///< Explorer::Counters
   /// The closest the robot's disc came to a solid cell of the (current) world over the run, after
   /// every step, capped at kClearanceCapM: 0 = touching (a collision), the margin a near miss.
   double min_clearance_m = 0.0;

@@ -38,14 +38,23 @@ struct SearchTreeSnapshot {
   std::vector<std::string> objectives;   ///< objective names, e.g. {"entropy", "frontier_dynamics"}
 };
 
+/// What kind of move a plan is.
+enum class PlanMode {
+  kLocal,     ///< a short-horizon trajectory (tree planners)
+  kFrontier,  ///< a move to a frontier goal
+  kApproach,  ///< the explorer's move towards frontiers no path reaches (recovery.h)
+  kRecovery,  ///< the explorer's move to clearer space (recovery.h)
+};
+/// "local", "frontier", "approach", "recovery".
+const char* toString(PlanMode mode);
+
 /// What a planner asks the robot to do.
 struct Plan {
   std::vector<Point2> path;  ///< from the robot's position, map frame; >= 2 points
-  /// "local": a short-horizon trajectory (tree); "frontier": a move to a frontier goal.
-  std::string mode = "local";
+  PlanMode mode = PlanMode::kLocal;
   /// Replan after travelling this far along the path (0: follow it to its end).
   double commit_m = 0.0;
-  /// The frontier point being gone for (mode "frontier"): used to notice that it was explored, to
+  /// The frontier point being gone for (PlanMode::kFrontier): used to notice that it was explored, to
   /// measure progress and to blacklist it.
   std::optional<Point2> goal;
   /// The planner's own estimate of what the plan gains (objective values; for pictures and logs).

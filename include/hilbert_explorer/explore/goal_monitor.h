@@ -1,0 +1,56 @@
+#pragma once
+/// \file goal_monitor.h
+/// The explorer's progress checker (explorer.h, "Never stuck"): no progress towards a frontier
+/// goal for `progress_timeout_s` (explore_lite's 30 s) blacklists the goal.
+///
+/// Progress is `progress_min_m` less path to go (the plan's remaining path length, not the
+/// straight-line distance: a path round a wall first leads away from its goal). A new plan to the
+/// same goal (within `blacklist_radius_m` of it) keeps the goal's progress clock: replanning is not
+/// progress. Switching is not progress either: a goal keeps its clock and the least path to go it
+/// had while it was current at some time within the last `progress_timeout_s`, so a robot that
+/// swings between two goals (each choice undoing the other) blacklists them in turn instead of
+/// driving for ever. O(goals in the record) per call.
+#include <vector>
+
+#include "hilbert_explorer/explore/planner.h"
+#include "hilbert_explorer/types.h"
+
+namespace hilbert_explorer {
+
+class GoalMonitor {
+ public:
+  struct Config {
+    double progress_timeout_s = 30.0;  ///< > 0
+    double progress_min_m = 0.25;      ///< > 0: this much less path to go is progress
+    double blacklist_radius_m = 0.75;  ///< > 0: goals this close are the same goal
+    /// Throws std::invalid_argument naming the bad field.
+    void validate() const;
+  };
+
+  explicit GoalMonitor(const Config& config);
+
+  /// A plan to `goal` with `path_m` to go was adopted at `time_s`.
+  void adopted(const Point2& goal, double path_m, double time_s) { touch(goal, path_m, time_s); }
+  /// The robot follows a plan to `goal` with `remaining_m` to go at `time_s`: false while it makes
+  /// progress; true once it has made none for the timeout, and then the goal is blacklisted and its
+  /// record (and those within blacklist_radius_m of it) dropped.
+  bool timedOut(const Point2& goal, double remaining_m, double time_s);
+  const GoalBlacklist& blacklist() const { return blacklist_; }
+  const Config& config() const { return config_; }
+
+ private:
+  struct Record {
+    Point2 goal;
+    double best_distance_m = 0.0;  ///< least path to go since the record began
+    double progress_s = 0.0;       ///< when that last shrank by progress_min_m
+    double current_s = 0.0;        ///< when the goal was last the current plan's
+  };
+  /// The record of `goal` (within blacklist_radius_m), fresh or new, updated to `time_s`.
+  Record& touch(const Point2& goal, double distance_m, double time_s);
+
+  Config config_;
+  GoalBlacklist blacklist_;
+  std::vector<Record> records_;
+};
+
+}  // namespace hilbert_explorer

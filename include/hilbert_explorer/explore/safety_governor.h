@@ -1,0 +1,71 @@
+#pragma once
+/// \file safety_governor.h
+/// The explorer's collision monitor (explorer.h, "Per control step"): every command the path
+/// follower gives is checked `lookahead_s` ahead along its arc before it reaches the robot.
+///
+/// - **The view**: if the robot's disc (without the planning margin) would leave known-free space,
+///   the same turn is tried at half and a quarter of the speed, then turning on the spot (always
+///   safe for a disc); a straight command that is unsafe even slowly stops the robot, to replan. A
+///   robot whose disc already overlaps blocked view cells may take an arc that ends farther from
+///   them (else it could only turn).
+/// - **Raw hits**: the map smooths away what is smaller than its kernel (a chair leg, a
+///   single-cell speck of a floor plan), and the view would drive the robot into it. So the raw
+///   laser hits of the last two scans within `hit_range_m` of the sensor that lie in the open (a
+///   view cell that is free and not next to a blocked one: walls the view knows are the view
+///   check's, with their margin, and a door jamb passed close by is no obstacle) are checked too:
+///   an arc that brings the disc within `hit_margin_m` of one, nearer than it is now, is unsafe
+///   whatever the view says. The hits that stopped the robot are handed back to be marked
+///   (obstacle_memory.h), so the next cycle plans round them.
+/// O(hits x 5 arc samples) per command.
+#include <vector>
+
+#include "hilbert_explorer/types.h"
+
+namespace hilbert_explorer {
+
+class MapView;
+
+/// Whether `p` lies in a view cell that is free and not next to a blocked one (true without a
+/// view): where the view holds nothing, so a laser hit there is something it lacks.
+bool inTheOpen(const MapView* view, const Point2& p);
+
+class SafetyGovernor {
+ public:
+  struct Config {
+    double robot_radius_m = 0.2;           ///< > 0: the disc checked (no planning margin)
+    double lookahead_s = 0.4;              ///< >= 0 (0: no check)
+    double hit_range_m = 1.0;              ///< >= 0: hits this close to the sensor are checked (0: none)
+    double hit_margin_m = 0.03;            ///< >= 0: kept between the disc and a hit
+    double max_angular_speed_radps = 1.5;  ///< >= 0: the turn on the spot
+    /// Throws std::invalid_argument naming the bad field.
+    void validate() const;
+  };
+
+  /// What became of one command.
+  struct Verdict {
+    VelocityCommand command;          ///< what to give the robot
+    bool intervened = false;          ///< slowed, turned on the spot or stopped (a safety stop)
+    bool for_hit = false;             ///< ... where a raw hit was in the way (a hit stop)
+    bool replan = false;              ///< the next step should plan again
+    std::vector<Point2> hits_to_mark; ///< the hits that stopped every arc (mark them)
+  };
+
+  explicit SafetyGovernor(const Config& config);
+
+  /// Keeps the raw hits of `scan` (on the explorer's grids) within hit_range_m of the sensor that
+  /// lie in the open of `view` (all of them without a view) as the newest scan's; the previous
+  /// newest scan's stay checked too. O(beams).
+  void takeHits(const LaserScan& scan, const MapView* view);
+  /// `cmd` at `pose`, checked against `view` and the kept hits (file comment). O(hits).
+  Verdict govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
+  /// The kept hits that the arc (v, omega) from `pose` brings within the disc plus hit_margin_m,
+  /// nearer than they are now; empty when the arc is clear of them.
+  std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
+  const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+  std::vector<Point2> hits_, previous_hits_;  ///< of the newest scan and the one before
+};
+
+}  // namespace hilbert_explorer

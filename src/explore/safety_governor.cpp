@@ -1,0 +1,109 @@
+#include "hilbert_explorer/explore/safety_governor.h"
+
+#include <cmath>
+#include <utility>
+
+#include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/control/unicycle.h"
+#include "hilbert_explorer/explore/map_view.h"
+
+namespace hilbert_explorer {
+namespace {
+double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+}  // namespace
+
+bool inTheOpen(const MapView* view, const Point2& p) {
+  return !view || (view->classAt(p) == CellClass::kFree && view->clearanceM(p) >= view->geometry().resolution_m);
+}
+
+void SafetyGovernor::Config::validate() const {
+  requirePositive("SafetyGovernor::Config::robot_radius_m", robot_radius_m);
+  requireNonNegative("Explorer::Config::safety_lookahead_s", lookahead_s);
+  requireNonNegative("Explorer::Config::hit_safety_range_m", hit_range_m);
+  requireNonNegative("Explorer::Config::hit_safety_margin_m", hit_margin_m);
+  requireNonNegative("SafetyGovernor::Config::max_angular_speed_radps", max_angular_speed_radps);
+}
+
+SafetyGovernor::SafetyGovernor(const Config& config) : config_((config.validate(), config)) {}
+
+void SafetyGovernor::takeHits(const LaserScan& scan, const MapView* view) {
+  if (config_.hit_range_m <= 0.0) return;
+  previous_hits_.swap(hits_);
+  hits_.clear();
+  const Pose2& s = scan.T_map_sensor;
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r) || r <= 0.0 || r > config_.hit_range_m || scan.isNoReturn(i)) continue;
+    const double a = scan.beamAngleInMapRad(i);
+    const Point2 hit{s.x_m + r * std::cos(a), s.y_m + r * std::sin(a)};
+    if (!inTheOpen(view, hit)) continue;  // a wall the view knows: the view's own check keeps the margin
+    hits_.push_back(hit);
+  }
+}
+
+std::vector<Point2> SafetyGovernor::hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
+  std::vector<Point2> out;
+  if (config_.lookahead_s <= 0.0) return out;
+  const double reach = config_.robot_radius_m + config_.hit_margin_m;
+  constexpr int kSamples = 5;  // along the look-ahead arc: 0.08 s apart at the default 0.4 s
+  Point2 arc[kSamples];
+  for (int k = 1; k <= kSamples; ++k) {
+    arc[k - 1] = integrateUnicycle(pose, v_mps, omega_radps, config_.lookahead_s * k / kSamples).position();
+  }
+  for (const std::vector<Point2>* hits : {&hits_, &previous_hits_}) {
+    for (const Point2& h : *hits) {
+      const double now = distance(pose.position(), h);
+      for (const Point2& q : arc) {
+        const double d = distance(q, h);
+        if (d < reach && d < now) {
+          out.push_back(h);
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const {
+  Verdict out;
+  out.command = cmd;
+  if (config_.lookahead_s <= 0.0 || cmd.v_mps == 0.0) return out;
+  // The same turn slower, then on the spot towards the path (the follower's arc can swing wide
+  // when the robot faces away from its path); if even the slowest arc is unsafe, stop and replan.
+  std::vector<Point2> in_the_way;
+  // A robot already within its radius of blocked view cells (a map update moved a wall band onto
+  // it, or it squeezed past something the map does not hold) may still move away from them.
+  const double clear_now_m = view.clearanceM(pose.position());
+  const bool inside = !view.isSafe(pose.position(), config_.robot_radius_m);
+  for (const double scale : {1.0, 0.5, 0.25}) {
+    const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.lookahead_s);
+    const bool away = inside && view.clearanceM(ahead.position()) > clear_now_m;
+    if (!away && !view.isSafe(ahead.position(), config_.robot_radius_m)) continue;
+    std::vector<Point2> hits = hitsInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps);
+    if (!hits.empty()) {
+      if (in_the_way.empty()) in_the_way = std::move(hits);
+      continue;
+    }
+    out.intervened = scale < 1.0;
+    out.for_hit = !in_the_way.empty();
+    out.command = {scale * cmd.v_mps, cmd.omega_radps};
+    return out;
+  }
+  out.intervened = true;
+  if (!in_the_way.empty()) {
+    // Something the map does not hold is in the way: into the view, and plan round it.
+    out.for_hit = true;
+    out.hits_to_mark = std::move(in_the_way);
+    out.replan = true;
+  }
+  if (cmd.omega_radps != 0.0) {
+    out.command = {0.0, std::copysign(config_.max_angular_speed_radps, cmd.omega_radps)};
+    return out;
+  }
+  out.replan = true;
+  out.command = {};
+  return out;
+}
+
+}  // namespace hilbert_explorer

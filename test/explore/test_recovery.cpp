@@ -1,0 +1,82 @@
+// The explorer's recovery behaviours (recovery.h) in a room scanned into the explorer's map: a
+// robot inside a wall's margin gets a move to clearer space, recoveries in a row are bounded and
+// end in "stuck", a robot with nothing left stops with "no_frontiers" at once, and an approach
+// move heads for frontiers no path reaches.
+#include <gtest/gtest.h>
+
+#include "explore/explore_worlds.h"
+#include "hilbert_explorer/explore/frontiers.h"
+#include "hilbert_explorer/explore/map_view.h"
+#include "hilbert_explorer/explore/recovery.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+
+struct Room : ::testing::Test {
+  std::shared_ptr<const he::GroundTruthGrid> world = he::explore_test::paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
+  he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
+  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
+  he::FrontierSet none;  // no frontiers: the room is explored
+  he::GoalBlacklist blacklist;
+  he::PathSearchConfig paths;
+
+  he::PlanningContext at(const he::Pose2& robot, const he::FrontierSet& frontiers) const {
+    return he::PlanningContext(view, frontiers, robot, 0.0, paths, blacklist, nullptr, 0.0, false);
+  }
+};
+
+TEST_F(Room, ARobotInAWallsMarginMovesToClearerSpace) {
+  const he::Pose2 robot{4.5, 4.65, 0.0};  // 0.35 m from the north wall: inside the 0.3 m disc's band
+  ASSERT_FALSE(view.isSafe(robot.position()));
+  const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_EQ(plan->mode, he::PlanMode::kRecovery);
+  ASSERT_EQ(plan->path.size(), 2u);
+  const he::Point2 target = plan->path.back();
+  EXPECT_TRUE(view.isSafe(target));
+  EXPECT_GT(view.clearanceM(target), view.clearanceM(robot.position()));
+  EXPECT_LE(std::hypot(target.x_m - robot.x_m, target.y_m - robot.y_m), 1.0 + 1e-9);
+}
+
+TEST_F(Room, RecoveriesInARowAreBoundedThenTheExplorerIsStuck) {
+  he::RecoveryPlanner::Config c;
+  c.max_recoveries = 3;
+  he::RecoveryPlanner rp(c);
+  const he::PlanningContext ctx = at({4.5, 4.65, 0.0}, none);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(rp.decide(ctx, /*blocked=*/true).action, he::RecoveryPlanner::Action::kRecovery);
+  const he::RecoveryPlanner::Decision last = rp.decide(ctx, true);
+  EXPECT_EQ(last.action, he::RecoveryPlanner::Action::kStop);
+  EXPECT_EQ(last.stop, he::ExplorerStop::kStuck);
+  rp.plannerSucceeded();  // a planner's plan ends the run
+  EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kRecovery);
+}
+
+TEST_F(Room, NothingLeftToExploreStopsAtOnce) {
+  he::RecoveryPlanner rp{he::RecoveryPlanner::Config()};
+  const he::RecoveryPlanner::Decision d = rp.decide(at({4.5, 3.0, 0.0}, none), false);
+  EXPECT_EQ(d.action, he::RecoveryPlanner::Action::kStop);
+  EXPECT_EQ(d.stop, he::ExplorerStop::kNoFrontiers);
+  EXPECT_STREQ(he::toString(d.stop), "no_frontiers");
+}
+
+// A frontier no path reaches: the unknown corridor beyond a 0.3 m gap in the east wall (too
+// narrow for the robot). The approach move ends nearer to it than the robot starts.
+TEST(Recovery, AnApproachMoveHeadsForFrontiersNoPathReaches) {
+  const auto world = he::explore_test::paintWorld(12.0, 6.0, {{0.5, 1.0, 8.0, 5.0}, {8.0, 2.85, 8.3, 3.15}, {8.3, 1.0, 11.5, 5.0}});
+  const he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{2.0, 3.0, 0.0}, {4.0, 3.0, 0.0}});
+  const he::MapView view(map.map(), nullptr, he::MapViewConfig());
+  const he::FrontierSet frontiers = he::detectFrontiers(view);
+  ASSERT_FALSE(frontiers.frontiers.empty());
+  const he::GoalBlacklist blacklist;
+  const he::Pose2 robot{2.0, 3.0, 0.0};
+  const he::PlanningContext ctx(view, frontiers, robot, 0.0, he::PathSearchConfig(), blacklist, nullptr, 0.0, false);
+  const auto plan = he::RecoveryPlanner::approachPlan(ctx, 0.3);
+  ASSERT_TRUE(plan.has_value());
+  EXPECT_EQ(plan->mode, he::PlanMode::kApproach);
+  EXPECT_GT(plan->path.back().x_m, robot.x_m + 3.0);  // towards the east wall's gap
+  // With the gain asked for out of reach, no approach.
+  EXPECT_FALSE(he::RecoveryPlanner::approachPlan(ctx, 50.0).has_value());
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+// The explorer's collision monitor (safety_governor.h) in a room scanned into the explorer's map:
+// a property test (whatever the command, what the governor lets through ends in known-free space,
+// or turns on the spot), commands in the open pass untouched, and raw hits the view lacks slow or
+// stop the robot only while it moves towards them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "explore/explore_worlds.h"
+#include "hilbert_explorer/control/unicycle.h"
+#include "hilbert_explorer/explore/map_view.h"
+#include "hilbert_explorer/explore/safety_governor.h"
+#include "hilbert_explorer/planning/rng.h"
+
+namespace he = hilbert_explorer;
+
+namespace {
+
+struct Room : ::testing::Test {
+  std::shared_ptr<const he::GroundTruthGrid> world = he::explore_test::paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
+  he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
+  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
+  he::SafetyGovernor::Config config;
+
+  // A scan from `pose` with one beam straight ahead hitting at `range_m` (a speck the view lacks).
+  static he::LaserScan speck(const he::Pose2& pose, double range_m) {
+    he::LaserScan s;
+    s.T_map_sensor = pose;
+    s.angle_increment_rad = 0.01;
+    s.range_max_m = 8.0;
+    s.ranges_m = {range_m};
+    return s;
+  }
+};
+
+TEST_F(Room, CommandsInTheOpenPassUntouched) {
+  const he::SafetyGovernor governor(config);
+  const he::SafetyGovernor::Verdict v = governor.govern({4.5, 3.0, 0.0}, {0.5, 0.3}, view);
+  EXPECT_FALSE(v.intervened);
+  EXPECT_FALSE(v.replan);
+  EXPECT_EQ(v.command.v_mps, 0.5);
+  EXPECT_EQ(v.command.omega_radps, 0.3);
+}
+
+// Property: from random safe poses with random commands, a command the governor lets through with
+// v != 0 ends its look-ahead arc with the disc in known-free space; the rest turn on the spot or
+// stop. Commands towards a wall are changed at least once.
+TEST_F(Room, WhatItLetsThroughEndsInFreeSpace) {
+  const he::SafetyGovernor governor(config);
+  he::Rng rng(11);
+  const auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  std::size_t changed = 0, checked = 0;
+  while (checked < 500) {
+    const he::Pose2 pose{uniform(0.8, 8.2), uniform(1.3, 4.7), uniform(-he::kPi, he::kPi)};
+    if (!view.isSafe(pose.position(), config.robot_radius_m)) continue;
+    ++checked;
+    const he::VelocityCommand cmd{uniform(-0.5, 1.0), uniform(-1.5, 1.5)};
+    const he::SafetyGovernor::Verdict v = governor.govern(pose, cmd, view);
+    if (v.command.v_mps != cmd.v_mps || v.command.omega_radps != cmd.omega_radps) ++changed;
+    EXPECT_EQ(v.intervened, v.command.v_mps != cmd.v_mps || v.command.omega_radps != cmd.omega_radps);
+    if (v.command.v_mps == 0.0) continue;
+    const he::Pose2 end = he::integrateUnicycle(pose, v.command.v_mps, v.command.omega_radps, config.lookahead_s);
+    EXPECT_TRUE(view.isSafe(end.position(), config.robot_radius_m)) << pose.x_m << ", " << pose.y_m << " cmd " << cmd.v_mps;
+  }
+  EXPECT_GT(changed, 10u);  // near the walls the governor had work to do
+}
+
+TEST_F(Room, ARawHitAheadSlowsOrStopsTheRobotButNotOneBehind) {
+  const he::Pose2 pose{4.5, 3.0, 0.0};
+  he::SafetyGovernor far(config);
+  far.takeHits(speck(pose, 0.4), &view);  // 0.4 m ahead: full speed reaches it, half speed does not
+  he::SafetyGovernor::Verdict v = far.govern(pose, {0.5, 0.0}, view);
+  EXPECT_TRUE(v.intervened && v.for_hit);
+  EXPECT_EQ(v.command.v_mps, 0.25);
+  EXPECT_TRUE(v.hits_to_mark.empty());
+
+  he::SafetyGovernor near(config);
+  near.takeHits(speck(pose, 0.25), &view);  // every speed reaches it: stop, mark it, replan
+  v = near.govern(pose, {0.5, 0.0}, view);
+  EXPECT_EQ(v.command.v_mps, 0.0);
+  EXPECT_EQ(v.command.omega_radps, 0.0);
+  EXPECT_TRUE(v.replan && v.for_hit);
+  ASSERT_EQ(v.hits_to_mark.size(), 1u);
+  EXPECT_NEAR(v.hits_to_mark[0].x_m, 4.75, 1e-6);
+  // Backing away from it, or with the check off, nothing stops the robot.
+  EXPECT_FALSE(near.govern(pose, {-0.3, 0.0}, view).intervened);
+  config.hit_range_m = 0.0;
+  he::SafetyGovernor off(config);
+  off.takeHits(speck(pose, 0.25), &view);
+  EXPECT_FALSE(off.govern(pose, {0.5, 0.0}, view).intervened);
+}
+
+TEST_F(Room, HitsOnWallsTheViewKnowsAreLeftToTheView) {
+  EXPECT_FALSE(he::inTheOpen(&view, {4.5, 4.95}));  // the north wall's band
+  EXPECT_TRUE(he::inTheOpen(&view, {4.5, 3.0}));
+  EXPECT_TRUE(he::inTheOpen(nullptr, {4.5, 4.95}));  // no view yet: every hit counts
+}
+
+}  // namespace
