@@ -2,12 +2,16 @@
 # Reproduces the exploration tables of docs/benchmarks.md (section "Exploration") and the pictures
 # of docs/explore.md. Needs a Release build in build/ (scripts/demo.sh makes one) and, for the
 # dungeon and "other" maps, the shared data set beside the project (../shared/data).
-#   scripts/bench_explore.sh [dungeon] [noise] [ablation] [other] [images]     (default: all)
+#   scripts/bench_explore.sh [dungeon] [noise] [ablation] [other] [real] [images]     (default: all)
 #     dungeon  every planner on the 30 dungeon maps, noise-free laser        -> out/bench_explore/dungeon/
 #     noise    the same with 0.03 m range noise and 5 % beam dropout         -> out/bench_explore/dungeon_noise/
 #     ablation Pareto-MCTS with the frontier-dynamics memory off (decay 0: the last scan only) and
 #              without tree reuse, on the 30 dungeon maps                   -> out/bench_explore/ablation_*/
 #     other    Pareto-MCTS on willow, hospital_section and cave              -> out/bench_explore/other/
+#     real     every planner on the realistic set (data/benchmarks/realistic.yaml), seeds 1-3 for the
+#              tree planners (one seed for the frontier planners, which draw nothing at random),
+#              noise-free and with noise; no wall-clock cap per plan   -> out/bench_explore/real{,_noise}/
+#              (HE_REAL_SEEDS: seeds per run, default 3)
 #     images   the office run's final figure and the fork decision            -> docs/images/
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -19,7 +23,7 @@ out="$root/out/bench_explore"
 mkdir -p "$out"
 planners=pareto-mcts,nearest-frontier,explore-lite,greedy-info,mcts-entropy,mcts-weighted
 stages=("$@")
-[[ ${#stages[@]} -gt 0 ]] || stages=(dungeon noise ablation other images)
+[[ ${#stages[@]} -gt 0 ]] || stages=(dungeon noise ablation other real images)
 need_shared() { [[ -d $shared ]] || { echo "bench_explore.sh: $shared not found" >&2; exit 1; }; }
 for stage in "${stages[@]}"; do
   case $stage in
@@ -68,6 +72,23 @@ PY
       run cave cave.png 0.032 4,4 > "$out/other_cave.md" &
       wait
       cat "$out/other_willow.md" "$out/other_hospital_section.md" "$out/other_cave.md" ;;
+    real)
+      need_shared
+      # Campaigns run with mcts.max_plan_s: 0: the trees' plans do not depend on the machine's load.
+      mkdir -p "$out"
+      echo "mcts.max_plan_s: 0" > "$out/real.yaml"
+      list="$root/data/benchmarks/realistic.yaml"
+      seeds=${HE_REAL_SEEDS:-3}
+      trees=pareto-mcts,mcts-entropy,mcts-weighted
+      frontier=nearest-frontier,explore-lite,greedy-info
+      "$bench" --map-list "$list" --planners "$trees" --seeds "$seeds" --config "$out/real.yaml" --max-time 3600 \
+        --out "$out/real/trees" --title "realistic, noise-free, tree planners"
+      "$bench" --map-list "$list" --planners "$frontier" --seeds 1 --config "$out/real.yaml" --max-time 3600 \
+        --out "$out/real/frontier" --title "realistic, noise-free, frontier planners"
+      "$bench" --collect "$out/real" --out "$out/real" --title "realistic, noise-free"
+      "$bench" --map-list "$list" --planners "$trees,$frontier" --seeds "$seeds" --noise 0.03 --dropout 0.05 \
+        --config "$out/real.yaml" --max-time 3600 --out "$out/real_noise" --title "realistic, 0.03 m noise, 5 % dropout"
+      "$root/scripts/real_table.py" "$out/real" "$out/real_noise" ;;
     images)
       "$explore" --map "$root/data/maps/office.yaml" --out "$out/office" --quiet
       cp "$out/office/final.png" "$root/docs/images/explore_office_final.png"
@@ -77,6 +98,6 @@ PY
       done
       [[ -f $out/dungeon/coverage.png ]] && cp "$out/dungeon/coverage.png" "$root/docs/images/dungeon_coverage.png"
       echo "bench_explore.sh: pictures in docs/images/" ;;
-    *) echo "bench_explore.sh: unknown stage '$stage' (dungeon, noise, ablation, other, images)" >&2; exit 1 ;;
+    *) echo "bench_explore.sh: unknown stage '$stage' (dungeon, noise, ablation, other, real, images)" >&2; exit 1 ;;
   esac
 done

@@ -67,7 +67,10 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   for (const auto& e : r.collision_events) {
     j["collision_events"].push_back({{"time_s", e.time_s}, {"pose", {e.pose.x_m, e.pose.y_m, e.pose.theta_rad}}});
   }
+  j["blocked_steps"] = r.blocked_steps;
+  j["contact_time_s"] = r.contact_time_s;
   j["min_clearance_m"] = r.min_clearance_m;
+  j["unseen_explorable_m2"] = r.unseen_explorable_m2;
   j["path_m_90"] = optional(r.path_m_90);
   j["path_m_95"] = optional(r.path_m_95);
   j["path_m_99"] = optional(r.path_m_99);
@@ -79,6 +82,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["cycle_ms_p90"] = q(cycle, 0.9);
   j["cycle_cpu_ms_median"] = q(cpu, 0.5);
   j["cycle_cpu_ms_p90"] = q(cpu, 0.9);
+  j["cycle_cpu_ms_p99"] = q(cpu, 0.99);
   j["plan_ms_median"] = q(plan, 0.5);
   j["plan_ms_p90"] = q(plan, 0.9);
   j["map_ms_median"] = q(map, 0.5);
@@ -94,6 +98,8 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["stalls"] = r.stalls;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
+  j["sim_ms_total"] = r.sim_ms_total;
+  j["cycle_ms_total"] = r.cycle_ms_total;
   j["coverage_target"] = config.coverage_target;
   j["max_time_s"] = config.max_time_s;
   std::map<std::string, int> decisions;

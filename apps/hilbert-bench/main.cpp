@@ -26,6 +26,7 @@
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/image_file.h"
+#include "hilbert_explorer/io/map_list.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/version.h"
 #include "mission_options.h"
@@ -71,8 +72,8 @@ std::vector<std::string> mapFiles(const std::vector<std::string>& args) {
   return out;
 }
 
-std::string runName(const std::string& map, const std::string& planner, std::uint64_t seed) {
-  return fs::path(map).stem().string() + "__" + planner + "__s" + std::to_string(seed);
+std::string runName(const std::string& map_name, const std::string& planner, std::uint64_t seed) {
+  return map_name + "__" + planner + "__s" + std::to_string(seed);
 }
 
 std::string slurp(const fs::path& p) {
@@ -167,7 +168,11 @@ int run(int argc, char** argv) {
   double resolution = 0.1;
   he::MissionOptions mission_options;
   bool emit = false;
+  std::string map_list, maps_root;
   app.add_option("--maps", maps, "map files (YAML or images) and/or folders of them");
+  app.add_option("--map-list", map_list, "a benchmark set: YAML list of maps with resolution and start (io/map_list.h; "
+                                         "data/benchmarks/realistic.yaml)");
+  app.add_option("--maps-root", maps_root, "folder the --map-list paths are relative to (default: the list's own root)");
   app.add_option("--planners", planners, "comma-separated planner names")->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per map and planner: first-seed, first-seed + 1, ...")->capture_default_str();
   app.add_option("--first-seed", first_seed, "")->capture_default_str();
@@ -189,10 +194,16 @@ int run(int argc, char** argv) {
     collect(collect_dir, out_dir, title);
     return 0;
   }
-  if (maps.empty()) throw std::invalid_argument("--maps is required (files or folders)");
+  if (maps.empty() == map_list.empty()) throw std::invalid_argument("give either --maps (files or folders) or --map-list");
   if (seeds == 0) throw std::invalid_argument("--seeds must be >= 1");
   if (jobs == 0) throw std::invalid_argument("--jobs must be >= 1");
-  const std::vector<std::string> map_files = mapFiles(maps);
+  // Every map with its name, resolution and start: from the list, or the files with the options.
+  std::vector<he::MapListEntry> map_entries;
+  if (!map_list.empty()) {
+    map_entries = he::loadMapList(map_list, maps_root);
+  } else {
+    for (const std::string& m : mapFiles(maps)) map_entries.push_back({fs::path(m).stem().string(), m, std::nullopt, std::nullopt});
+  }
   const std::vector<std::string> planner_names = splitList(planners);
   if (planner_names.empty()) throw std::invalid_argument("--planners is empty");
   const he::MissionConfig base = mission_options.config(app);
@@ -202,12 +213,14 @@ int run(int argc, char** argv) {
   const fs::path out(out_dir);
   if (emit) {
     const std::string exe = (fs::path(argv[0]).parent_path() / "hilbert-explore").string();
-    for (const std::string& m : map_files) {
+    for (const he::MapListEntry& m : map_entries) {
       for (const std::string& p : planner_names) {
         for (std::uint64_t s = first_seed; s < first_seed + seeds; ++s) {
-          std::cout << exe << " --map " << m << " --planner " << p << " --seed " << s << " --out "
-                    << (out / "runs" / runName(m, p, s)).string() << " --quiet --snapshot-every 0 --resolution " << resolution
-                    << mission_options.forwardedArguments(app) << "\n";
+          std::cout << exe << " --map " << m.path << " --planner " << p << " --seed " << s << " --out "
+                    << (out / "runs" / runName(m.name, p, s)).string() << " --quiet --snapshot-every 0 --resolution "
+                    << m.resolution_m.value_or(resolution);
+          if (m.start) std::cout << " --start " << m.start->x_m << ',' << m.start->y_m << ',' << m.start->theta_rad;
+          std::cout << mission_options.forwardedArguments(app) << "\n";
         }
       }
     }
@@ -215,21 +228,24 @@ int run(int argc, char** argv) {
   }
 
   struct Job {
-    std::string map, planner;
+    std::size_t map;  ///< index in map_entries
+    std::string planner;
     std::uint64_t seed;
   };
   std::vector<Job> work;
-  for (const std::string& m : map_files) {
+  for (std::size_t m = 0; m < map_entries.size(); ++m) {
     for (const std::string& p : planner_names) {
       for (std::uint64_t s = first_seed; s < first_seed + seeds; ++s) work.push_back({m, p, s});
     }
   }
   // Each map is loaded once; runs are single-threaded (OpenCV's own threads off).
   cv::setNumThreads(1);
-  he::MapImageOptions image_options;
-  image_options.resolution_m = resolution;
-  std::map<std::string, std::shared_ptr<const he::GroundTruthGrid>> worlds;
-  for (const std::string& m : map_files) worlds[m] = std::make_shared<const he::GroundTruthGrid>(he::loadMap(m, image_options));
+  std::vector<std::shared_ptr<const he::GroundTruthGrid>> worlds;
+  for (const he::MapListEntry& m : map_entries) {
+    he::MapImageOptions image_options;
+    image_options.resolution_m = m.resolution_m.value_or(resolution);
+    worlds.push_back(std::make_shared<const he::GroundTruthGrid>(he::loadMap(m.path, image_options)));
+  }
 
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;
@@ -239,21 +255,22 @@ int run(int argc, char** argv) {
     for (std::size_t i = next++; i < work.size(); i = next++) {
       const Job& job = work[i];
       try {
+        const he::MapListEntry& m = map_entries[job.map];
         he::MissionConfig c = base;
         c.planner = job.planner;
         c.seed = job.seed;
-        he::Mission mission(worlds.at(job.map), c);
+        if (m.start) c.start = m.start;
+        he::Mission mission(worlds[job.map], c);
         const he::MissionResult r = mission.run();
-        const he::MissionInfo info{fs::path(job.map).stem().string(), job.map, base.sim.scanner.range_noise_stddev_m,
-                                   base.sim.scanner.dropout_probability};
-        const fs::path dir = out / "runs" / runName(job.map, job.planner, job.seed);
+        const he::MissionInfo info{m.name, m.path, base.sim.scanner.range_noise_stddev_m, base.sim.scanner.dropout_probability};
+        const fs::path dir = out / "runs" / runName(m.name, job.planner, job.seed);
         he::OutputFiles files;
         files.add((dir / "summary.json").string(), he::missionSummary(r, info, mission.config()).dump(2) + "\n");
         files.add((dir / "coverage.csv").string(), he::coverageCsv(r));
         files.commit();
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(mu);
-        errors.push_back(runName(job.map, job.planner, job.seed) + ": " + e.what());
+        errors.push_back(runName(map_entries[job.map].name, job.planner, job.seed) + ": " + e.what());
       }
       const std::lock_guard<std::mutex> lock(mu);
       bar.update(++done);

@@ -154,7 +154,12 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
     mark(0.99, result_.path_m_99, result_.time_s_99);
   };
 
-  deliver(sim_.scan());
+  using Clock = std::chrono::steady_clock;
+  const auto msSince = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+  auto t_sim = Clock::now();
+  LaserScan first = sim_.scan();
+  result_.sim_ms_total += msSince(t_sim);
+  deliver(std::move(first));
   thresholds();
   const double radius = config_.sim.robot.radius_m;
   result_.min_clearance_m = discClearance(sim_.world(), sim_.pose().position(), radius, kClearanceCapM);
@@ -190,7 +195,9 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
     }
     if (config_.faults.obstacle_count > 0) maybeAddObstacle();
     const std::size_t collisions_before = sim_.collisionCount();
+    t_sim = Clock::now();
     const Simulation::StepResult r = sim_.step(cmd);
+    result_.sim_ms_total += msSince(t_sim);
     if (sim_.collisionCount() > collisions_before) result_.collision_events.push_back({sim_.timeS(), sim_.pose()});
     if (r.scan) deliver(std::move(*r.scan));
     result_.min_clearance_m =
@@ -203,10 +210,14 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   result_.path_m = sim_.pathLengthM();
   result_.time_s = sim_.timeS();
   result_.collisions = sim_.collisionCount();
+  result_.blocked_steps = sim_.robot().blockedSteps();
+  result_.contact_time_s = static_cast<double>(result_.blocked_steps) * config_.sim.dt_s;
+  result_.unseen_explorable_m2 = std::max(0.0, 1.0 - result_.final_coverage) * result_.explorable_m2;
   result_.steps = sim_.steps();
   result_.scans = explorer_.counters().scans_received;
   result_.scans_integrated = explorer_.counters().scans_integrated;
   result_.cycles = explorer_.cycles();
+  for (const Explorer::CycleStats& c : result_.cycles) result_.cycle_ms_total += c.totalMs();
   result_.safety_stops = explorer_.counters().safety_stops;
   result_.recoveries = explorer_.counters().recoveries;
   result_.approaches = explorer_.counters().approaches;

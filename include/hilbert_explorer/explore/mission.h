@@ -115,6 +115,17 @@ struct MissionResult {
   FaultCounts faults;                  ///< what was injected
   Explorer::ScanHealth scan_health;    ///< what the explorer saw of its scans
   double wall_time_s = 0.0;  ///< whole run, wall clock
+  /// Of it, the simulator's own steps and scans (wall clock, ms), and the explorer's planning
+  /// cycles (the map updates they include; Explorer::CycleStats::totalMs summed).
+  double sim_ms_total = 0.0;
+  double cycle_ms_total = 0.0;
+  /// Steps whose motion a contact cut short (UnicycleRobot::blockedSteps) and the simulated time
+  /// they add up to: how long the robot pushed against something, over all collision events.
+  std::size_t blocked_steps = 0;
+  double contact_time_s = 0.0;
+  /// The explorable area no beam has seen when the mission ended, m^2 (what a `no_frontiers` stop
+  /// left behind).
+  double unseen_explorable_m2 = 0.0;
 };
 
 class Mission {
