@@ -117,6 +117,15 @@ int run(int argc, char** argv) {
   if (mission.sim().explorableArea().explorable_cells == 0) {
     throw std::runtime_error("map '" + map_path + "' has no explorable free space around the start");
   }
+  {
+    // Where the robot starts, and by which rule (sim/ground_truth_grid.h, resolveStartPose).
+    const char* rule = cfg.start ? "as requested" : world->mapStart() ? "the map's own start" : "the default start: the building's main region";
+    if (!quiet) {
+      std::cout << "hilbert-explore: start " << he::formatPose(mission.sim().pose()) << " (" << rule << "), "
+                << static_cast<long>(std::lround(mission.sim().explorableArea().explorable_area_m2)) << " m^2 explorable from there"
+                << std::endl;
+    }
+  }
   const he::GridGeometry& wg = world->geometry();
   const he::GridGeometry window =
       mission.explorer().map().map().cellWindow(wg.origin_x_m, wg.origin_y_m, wg.origin_x_m + wg.widthM(), wg.origin_y_m + wg.heightM());

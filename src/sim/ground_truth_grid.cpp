@@ -163,6 +163,12 @@ Pose2 defaultStartPose(const GroundTruthGrid& world, double robot_radius_m) {
   const cv::Mat fit = fitMask(world.solidView(), robot_radius_m);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(fit, labels, stats, centroids, 4, CV_32S);
+  // A pocket (a region under kPocketShare of the largest one) is never preferred for being
+  // enclosed: a closed cupboard of a SLAM map is not the building, whose main region may well
+  // reach the image border.
+  constexpr double kPocketShare = 0.05;
+  int largest_area = 0;
+  for (int l = 1; l < n; ++l) largest_area = std::max(largest_area, stats.at<int>(l, cv::CC_STAT_AREA));
   int best = -1;
   bool best_enclosed = false;
   int best_area = 0;
@@ -172,7 +178,8 @@ Pose2 defaultStartPose(const GroundTruthGrid& world, double robot_radius_m) {
     const int bottom = top + stats.at<int>(l, cv::CC_STAT_HEIGHT) - 1;
     const int area = stats.at<int>(l, cv::CC_STAT_AREA);
     // Its swept area reaches the border iff a cell lies within the footprint's half width of it.
-    const bool enclosed = left > k && top > k && right < g.size_x - 1 - k && bottom < g.size_y - 1 - k;
+    const bool enclosed = left > k && top > k && right < g.size_x - 1 - k && bottom < g.size_y - 1 - k &&
+                          area >= kPocketShare * largest_area;
     if (best < 0 || (enclosed && !best_enclosed) || (enclosed == best_enclosed && area > best_area)) {
       best = l;
       best_enclosed = enclosed;

@@ -137,6 +137,42 @@ TEST(ExplorableArea, DefaultStartPrefersTheLargestEnclosedRoomAndItsMiddle) {
   EXPECT_GT(defaultStartPose(only_open, 0.2).x_m, 4.0);
 }
 
+// A SLAM map whose building reaches the image border (the free space runs to its edge) and which
+// holds a small closed pocket elsewhere (the warehouse's 0.35 m^2 cupboards): the pocket is not the
+// building, so the default start lies in the main region, not in the pocket.
+TEST(ExplorableArea, DefaultStartIsNeverInAPocket) {
+  const GridGeometry g = grid(100, 60, 0.1);
+  const GroundTruthGrid w = world(g, [](double x, double y, int, int) {
+    const bool pocket = x > 8.0 && x < 9.0 && y > 4.0 && y < 5.0;  // 1 m^2, closed
+    const bool pocket_walls = x > 7.8 && x < 9.2 && y > 3.8 && y < 5.2;
+    const bool main = x < 7.0;                                        // 7 m x 6 m, reaching the border
+    return pocket ? false : (pocket_walls || !main);
+  });
+  const Pose2 s = defaultStartPose(w, 0.2);
+  EXPECT_LT(s.x_m, 7.0) << formatPose(s);
+  const ExplorableArea a = computeExplorableArea(w, s, 0.2);
+  EXPECT_GT(a.explorable_area_m2, 30.0);
+  // A closed room of its own size (not a pocket) is still preferred to the open region.
+  const GroundTruthGrid w2 = world(g, [](double x, double y, int, int) {
+    const bool room = x > 7.5 && x < 9.5 && y > 1.0 && y < 5.0;  // 8 m^2: over 5 % of 42 m^2
+    return !(room || x < 7.0);
+  });
+  EXPECT_GT(defaultStartPose(w2, 0.2).x_m, 7.5);
+}
+
+// The shared warehouse: the demo's robot spawns at the map origin (0, 0), inside the main region;
+// the default start must lie in that region too (the start's region and the origin's are one).
+TEST(ExplorableArea, SharedWarehouseStartsInItsMainRegion) {
+  const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/real/warehouse.yaml";
+  HE_SKIP_UNLESS_SHARED_DATA(path);
+  const GroundTruthGrid w(loadMap(path));
+  const Pose2 s = defaultStartPose(w, 0.2);
+  const ExplorableArea from_default = computeExplorableArea(w, s, 0.2);
+  const ExplorableArea from_spawn = computeExplorableArea(w, Pose2{0.0, 0.0, 0.0}, 0.2);
+  EXPECT_GT(from_default.explorable_area_m2, 1000.0) << formatPose(s);
+  EXPECT_EQ(from_default.explorable, from_spawn.explorable) << formatPose(s);
+}
+
 TEST(ExplorableArea, StartPoseRules) {
   LoadedMap m;
   m.geometry = grid(40, 40, 0.1);

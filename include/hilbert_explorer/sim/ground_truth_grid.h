@@ -100,7 +100,8 @@ class GroundTruthGrid {
 
 /// The documented default start pose for a robot of `robot_radius_m`: among the connected
 /// components (4-connected) of cells where the robot fits, the largest one that does not reach the
-/// map border (else the largest of all); in it, the cell farthest from any non-free cell (Euclidean
+/// map border (white space outside a floor plan is not the building) and is not a pocket (under 5 %
+/// of the largest component: a closed cupboard of a SLAM map), else the largest of all; in it, the cell farthest from any non-free cell (Euclidean
 /// distance transform), ties broken by the distance to the component's centroid, then the lowest
 /// index; heading 0. Throws std::runtime_error if
 /// the robot fits nowhere. O(cells).
