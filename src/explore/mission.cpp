@@ -84,26 +84,41 @@ Mission::Mission(std::shared_ptr<const GroundTruthGrid> world, const MissionConf
 }
 
 double Mission::mapEntropyNats() const {
+  // Each explorable ground-truth cell reads the fused-map cell that holds its centre (as
+  // FusedMap::at would): one lattice-aligned window (block copies) per call, and the cells'
+  // indices in it computed once. A ground-truth grid finer than the map's (the warehouse at
+  // 0.03 m) would otherwise cost a hash look-up per cell every cycle.
   const ExplorableArea& area = sim_.explorableArea();
   const GridGeometry& g = area.geometry;
-  double h = 0.0;
-  if (world_->originYawRad() == 0.0) {
-    const FusedMapWindow w = explorer_.map().map().window(g);
+  const FusedMap& map = explorer_.map().map();
+  if (!entropy_window_) {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    std::vector<Point2> centres;
     for (int iy = 0; iy < g.size_y; ++iy) {
-      const float* e = w.entropy.ptr<float>(iy);
       for (int ix = 0; ix < g.size_x; ++ix) {
-        if (area.explorable[g.index(ix, iy)]) h += e[ix];
+        if (!area.explorable[g.index(ix, iy)]) continue;
+        const Point2 c = world_->gridToMap(g.cellCentre(ix, iy));
+        centres.push_back(c);
+        x0 = std::min(x0, c.x_m), y0 = std::min(y0, c.y_m), x1 = std::max(x1, c.x_m), y1 = std::max(y1, c.y_m);
       }
     }
-    return h;
-  }
-  for (int iy = 0; iy < g.size_y; ++iy) {
-    for (int ix = 0; ix < g.size_x; ++ix) {
-      if (!area.explorable[g.index(ix, iy)]) continue;
-      const Point2 c = world_->gridToMap(g.cellCentre(ix, iy));
-      h += explorer_.map().map().at(c.x_m, c.y_m).entropy;
+    entropy_window_ = centres.empty() ? map.cellWindow(0.0, 0.0, 0.0, 0.0) : map.cellWindow(x0, y0, x1, y1);
+    const GridGeometry& w = *entropy_window_;
+    const double res = map.config().resolution_m;
+    const auto cx0 = static_cast<std::int64_t>(std::llround(w.origin_x_m / res));
+    const auto cy0 = static_cast<std::int64_t>(std::llround(w.origin_y_m / res));
+    entropy_cells_.reserve(centres.size());
+    for (const Point2& c : centres) {
+      const auto cx = static_cast<std::int64_t>(std::floor(c.x_m / res)) - cx0;
+      const auto cy = static_cast<std::int64_t>(std::floor(c.y_m / res)) - cy0;
+      // The window holds every centre's cell (cellWindow covers the cells of its corners).
+      entropy_cells_.push_back(std::clamp<std::int64_t>(cy, 0, w.size_y - 1) * w.size_x + std::clamp<std::int64_t>(cx, 0, w.size_x - 1));
     }
   }
+  const cv::Mat e = map.window(*entropy_window_).entropy;
+  const float* v = e.ptr<float>(0);
+  double h = 0.0;
+  for (const std::int64_t i : entropy_cells_) h += v[i];
   return h;
 }
 

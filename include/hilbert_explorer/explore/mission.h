@@ -161,6 +161,9 @@ class Mission {
   Explorer explorer_;
   FaultInjector faults_;
   double next_obstacle_s_ = 0.0;
+  /// mapEntropyNats: the fused-map window over the explorable cells and each cell's index in it.
+  mutable std::optional<GridGeometry> entropy_window_;
+  mutable std::vector<std::int64_t> entropy_cells_;
   MissionResult result_;
 };
 
