@@ -11,6 +11,10 @@
 //                                              the start, a small room with two alcoves lies close
 //                                              to the west (the nearest frontiers), a corridor leads
 //                                              east into a large hall.
+//   pillars, house, aisles, wall_end (.png + .yaml)  the failure classes of realistic buildings (a
+//                                              pillar arena, a thin-walled house with a 0.85 m
+//                                              corridor, shelf aisles with a dead end, a wall that
+//                                              ends at unmapped space), for the tests
 // Usage: hilbert-make-maps [--out-dir data/maps] [--maze-seed 7]
 #include <CLI/CLI.hpp>
 
@@ -238,6 +242,86 @@ he::LoadedMap makeFork() {
   return cv.map;
 }
 
+// The failure classes of realistic buildings (docs/benchmarks.md, "Realistic maps"), small enough
+// for a test each. Unknown (grey) outside, as SLAM maps are.
+
+// A pillar arena like the TurtleBot3 world: a 5 m x 4.6 m room, 3 x 3 pillars of 0.2 m, 1.1 m
+// apart; from the start, the shadows behind the pillars are narrower than the map's kernel.
+he::LoadedMap makePillars() {
+  Canvas cv(-0.5, -0.5, 5.5, 5.1, 0.05, he::kOccupancyUnknown);
+  cv.rect(0.0, 0.0, 5.0, 4.6, he::kOccupancyFree);
+  cv.hwall(0, 5.0, 0, 0.1);
+  cv.hwall(0, 5.0, 4.6, 0.1);
+  cv.vwall(0, 0, 4.6, 0.1);
+  cv.vwall(5.0, 0, 4.6, 0.1);
+  for (double x : {1.6, 2.7, 3.8}) {
+    for (double y : {1.2, 2.3, 3.4}) cv.disk(x, y, 0.1, he::kOccupancyOccupied);
+  }
+  cv.map.start = he::Pose2{0.7, 2.3, 0.0};
+  return cv.map;
+}
+
+// A house floor plan with 0.05 m walls: from the start room a doorway looks end-on into a 0.85 m
+// corridor (the robot is 0.4 m wide) with 0.8 m side doors to two rooms, and a 0.8 m door at its
+// far end into a third room.
+he::LoadedMap makeHouse() {
+  constexpr double t = 0.05;
+  Canvas cv(-0.5, -0.5, 12.5, 8.5, 0.05, he::kOccupancyUnknown);
+  cv.rect(0.0, 0.0, 12.0, 8.0, he::kOccupancyFree);
+  cv.hwall(0, 12, 0, t);
+  cv.hwall(0, 12, 8, t);
+  cv.vwall(0, 0, 8, t);
+  cv.vwall(12, 0, 8, t);
+  // The start room (x 0-3.5); its east wall has the doorway at the corridor's west end.
+  cv.vwall(3.5, 0, 8, t);
+  cv.rect(3.4, 3.575, 3.6, 4.425, he::kOccupancyFree);
+  // The corridor y 3.575-4.425 (0.85 m) from x 3.5 to 10.5, rooms north and south of it.
+  cv.hwall(3.5, 10.5, 3.55, t);
+  cv.hwall(3.5, 10.5, 4.45, t);
+  cv.rect(5.6, 3.4, 6.4, 3.7, he::kOccupancyFree);  // side door south
+  cv.rect(7.6, 4.3, 8.4, 4.6, he::kOccupancyFree);  // side door north
+  cv.vwall(7.0, 0, 3.55, t);                         // two rooms south
+  cv.rect(6.95, 1.0, 7.05, 1.8, he::kOccupancyFree);
+  // The far end: a wall at x 10.5 with a 0.8 m door into the east room.
+  cv.vwall(10.5, 0, 8, t);
+  cv.rect(10.4, 3.6, 10.6, 4.4, he::kOccupancyFree);
+  cv.map.start = he::Pose2{1.5, 4.0, 0.0};
+  return cv.map;
+}
+
+// A shop's shelf aisles: shelves 0.4 m deep in rows with 0.9 m aisles between them; the second
+// aisle is a dead end, closed by a cross shelf at its far end.
+he::LoadedMap makeAisles() {
+  Canvas cv(-0.5, -0.5, 10.5, 7.5, 0.05, he::kOccupancyUnknown);
+  cv.rect(0.0, 0.0, 10.0, 7.0, he::kOccupancyFree);
+  cv.hwall(0, 10, 0, 0.1);
+  cv.hwall(0, 10, 7, 0.1);
+  cv.vwall(0, 0, 7, 0.1);
+  cv.vwall(10, 0, 7, 0.1);
+  // Shelves along x from 2.5 to 8.5, at y = 1.3, 2.6, 3.9, 5.2 (0.4 m deep: 0.9 m aisles).
+  for (double y : {1.1, 2.4, 3.7, 5.0}) cv.rect(2.5, y, 8.5, y + 0.4, he::kOccupancyOccupied);
+  cv.rect(8.1, 2.8, 8.5, 3.7, he::kOccupancyOccupied);  // the aisle between 2.4 and 3.7 ends dead at x 8.1
+  cv.map.start = he::Pose2{1.2, 3.5, 0.0};
+  return cv.map;
+}
+
+// A wall that ends where the map turns to unmapped (solid) space, as SLAM maps of offices do at
+// their edges (willow's corner at (21.5, 9.1)): a room whose north-east wall stops at a grey block;
+// the corner of wall and block is hit by beams only from a narrow range of angles.
+he::LoadedMap makeWallEnd() {
+  Canvas cv(-0.5, -0.5, 9.5, 7.5, 0.05, he::kOccupancyUnknown);
+  cv.rect(0.0, 0.0, 9.0, 7.0, he::kOccupancyFree);
+  cv.hwall(0, 9, 0, 0.1);
+  cv.hwall(0, 9, 7, 0.1);
+  cv.vwall(0, 0, 7, 0.1);
+  cv.vwall(9, 0, 7, 0.1);
+  cv.hwall(0, 5.0, 4.0, 0.1);                               // a wall across the room, from the west
+  cv.rect(5.0, 3.6, 6.2, 7.0, he::kOccupancyUnknown);       // it ends at unmapped space
+  cv.rect(2.0, 3.95, 2.9, 4.05, he::kOccupancyFree);        // a door in it to the north room
+  cv.map.start = he::Pose2{1.0, 1.5, 0.0};
+  return cv.map;
+}
+
 void writeTour(const std::string& path, const std::vector<he::Point2>& tour) {
   std::ostringstream os;
   os << "# office tour for hilbert-sim-log (x,y in metres, map frame); made by hilbert-make-maps\nx,y\n";
@@ -248,7 +332,7 @@ void writeTour(const std::string& path, const std::vector<he::Point2>& tour) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Regenerates the project's own maps (office, maze, rooms, fork) and the office tour"};
+  CLI::App app{"Regenerates the project's own maps (office, maze, rooms, fork, pillars, house, aisles, wall_end) and the office tour"};
   std::string out_dir = "data/maps";
   std::uint32_t maze_seed = 7;
   app.add_option("--out-dir", out_dir, "output folder")->capture_default_str();
@@ -262,7 +346,12 @@ int main(int argc, char** argv) {
     he::saveMapYaml(makeMaze(maze_seed), out_dir + "/maze.yaml", "maze.png");
     he::saveMapYaml(makeRooms(), out_dir + "/rooms.yaml", "rooms.png");
     he::saveMapYaml(makeFork(), out_dir + "/fork.yaml", "fork.png");
-    std::cout << "wrote " << out_dir << "/{office.pgm,office.yaml,office_tour.csv,maze.png,maze.yaml,rooms.png,rooms.yaml,fork.png,fork.yaml}\n";
+    he::saveMapYaml(makePillars(), out_dir + "/pillars.yaml", "pillars.png");
+    he::saveMapYaml(makeHouse(), out_dir + "/house.yaml", "house.png");
+    he::saveMapYaml(makeAisles(), out_dir + "/aisles.yaml", "aisles.png");
+    he::saveMapYaml(makeWallEnd(), out_dir + "/wall_end.yaml", "wall_end.png");
+    std::cout << "wrote " << out_dir << "/{office.pgm,office.yaml,office_tour.csv,maze.png,maze.yaml,rooms.png,rooms.yaml,fork.png,fork.yaml,"
+                 "pillars,house,aisles,wall_end (.png, .yaml)}\n";
   } catch (const std::exception& e) {
     std::cerr << "hilbert-make-maps: " << e.what() << "\n";
     return 1;

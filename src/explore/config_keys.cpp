@@ -135,6 +135,8 @@ std::vector<ConfigKey> makeKeys() {
   // ---- the view
   k.push_back(dbl("view.free_max_p", "p at or below this is free", [](MissionConfig& c) -> double& { return c.explorer.view.free_max_p; }));
   k.push_back(dbl("view.occupied_min_p", "p at or above this is occupied", [](MissionConfig& c) -> double& { return c.explorer.view.occupied_min_p; }));
+  k.push_back(boolean("view.free_needs_a_beam", "a cell no beam reached is unknown, not free (beam_coverage.h)",
+                      [](MissionConfig& c) -> bool& { return c.explorer.view.free_needs_a_beam; }));
   k.push_back(dbl("view.wall_band_m", "in-between cells this close to a wall are not unknown",
                   [](MissionConfig& c) -> double& { return c.explorer.view.wall_band_m; }));
   k.push_back(dbl("view.clearance_margin_m", "kept free around the footprint when planning",
@@ -155,6 +157,8 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("explorer.safety_lookahead_s", "", [](MissionConfig& c) -> double& { return c.explorer.safety_lookahead_s; }));
   k.push_back(dbl("explorer.hit_safety_range_m", "raw scan hits this close are checked on the look-ahead arc (0: none)",
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_range_m; }));
+  k.push_back(boolean("explorer.hit_contact_check", "hits next to known walls are checked for contact (the disc, no margin)",
+                      [](MissionConfig& c) -> bool& { return c.explorer.hit_contact_check; }));
   k.push_back(dbl("explorer.hit_safety_margin_m", "kept between the robot's disc and a hit",
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_margin_m; }));
   k.push_back(dbl("explorer.hit_mark_memory_s", "a hit that stopped the robot stays an obstacle this long",

@@ -57,6 +57,7 @@ SafetyGovernor::Config safetyConfig(const Explorer::Config& c) {
   o.hit_range_m = c.hit_safety_range_m;
   o.hit_margin_m = c.hit_safety_margin_m;
   o.max_angular_speed_radps = c.limits.max_angular_speed_radps;
+  o.contact_check = c.hit_contact_check;
   return o;
 }
 GoalMonitor::Config goalConfig(const Explorer::Config& c) {
@@ -148,6 +149,7 @@ Explorer::Explorer(const Config& config, std::unique_ptr<Planner> planner)
       map_((config_.validate(), config_.map)),
       to_points_(config_.map.training),
       fd_memory_(config_.map.map, config_.fd_memory_decay_per_scan),
+      beams_(config_.map.map.resolution_m, config_.map.map.block_size_cells),
       gate_(config_.integrate_min_travel_m, config_.integrate_min_turn_rad),
       obstacles_(obstacleMemoryConfig(config_)),
       safety_(safetyConfig(config_)),
@@ -197,6 +199,10 @@ bool Explorer::addScan(const LaserScan& measured) {
   }
   TrainingData td = to_points_(scan);
   addFootprint(td, s);
+  // The same beams, as the cells they reached (the map view's free space needs them).
+  beams_.addScan(scan, config_.map.training.max_range_m,
+                 to_points_.config().free_space_from_no_return ? to_points_.noReturnFreeLengthM(scan) : 0.0,
+                 config_.footprint_free_radius_m);
   map_.integrate(td.points, s.position());
   fd_memory_.update(map_.map(), map_.lastSelection().reprediction_region);
   map_ms_since_cycle_ += msSince(t0);  // the whole of it: points, map, frontier-dynamics memory
@@ -256,7 +262,7 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
   const double cpu0 = threadCpuMs();
   auto t0 = Clock::now();
   obstacles_.expire(intake_.newestStampS());  // the marks no hit renewed
-  view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacles_.centres());
+  view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacles_.centres(), &beams_);
   frontiers_ = detectFrontiers(*view_, config_.frontiers);
   const bool path_blocked = remainingPathBlocked(pose);
   if (path_blocked) ++counters_.paths_blocked;
@@ -280,6 +286,14 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
       st.decision = Decision::kKeep;
       break;
     case PlanOutcome::Kind::kFinished: {
+      // The planner has nothing. An approach or recovery move under way is followed to its end
+      // (unless blocked): asking again every check period and counting each answer as a new
+      // recovery would stop the robot half way to the frontiers it is approaching.
+      if (plan_ && follower_ && !follower_->done() && !blocked &&
+          (plan_->mode == PlanMode::kApproach || plan_->mode == PlanMode::kRecovery)) {
+        st.decision = Decision::kKeep;
+        break;
+      }
       // Nothing planned: move, look again, or stop (recovery.h).
       dropPlan();
       RecoveryPlanner::Decision d = recovery_.decide(context, blocked);

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/explore/beam_coverage.h"
 
 namespace hilbert_explorer {
 
@@ -92,7 +93,7 @@ cv::Mat FrontierDynamicsMemory::window(const GridGeometry& grid) const {
 // ---- MapView ----------------------------------------------------------------------------------------
 
 MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, const MapViewConfig& config, double pad_m,
-                 const std::vector<Point2>& seen_obstacles)
+                 const std::vector<Point2>& seen_obstacles, const BeamCoverage* beam_coverage)
     : config_(config) {
   config_.validate();
   requireNonNegative("MapView pad_m", pad_m);
@@ -126,9 +127,13 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
   if (config_.wall_band_m > 0.0) {
     cv::dilate(occupied, near_wall, footprintKernel(geometry_.resolution_m, config_.wall_band_m + 0.5 * geometry_.resolution_m));
   }
+  // Cells no beam reached (beam_coverage.h); all count as reached without the coverage.
+  const cv::Mat beams = beam_coverage && config_.free_needs_a_beam ? beam_coverage->window(geometry_)
+                                                                   : cv::Mat(geometry_.size_y, geometry_.size_x, CV_8U, cv::Scalar(1));
   for (int r = 0; r < geometry_.size_y; ++r) {
     const float* p = p_.ptr<float>(r);
     const std::uint8_t* k = w.predicted.ptr<std::uint8_t>(r);
+    const std::uint8_t* beam = beams.ptr<std::uint8_t>(r);
     const std::uint8_t* wall = near_wall.ptr<std::uint8_t>(r);
     const std::uint8_t* mark = occupied.ptr<std::uint8_t>(r);
     std::uint8_t* cls = class_.ptr<std::uint8_t>(r);
@@ -141,6 +146,10 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
         cc = CellClass::kUnknown;
       } else if (p[c] >= occ) {
         cc = CellClass::kOccupied;
+      } else if (!beam[c]) {
+        // No beam reached it: unknown, except near a wall, where it is the wall's own band (the
+        // end face of a wall seen edge-on is no frontier: nothing is behind it to see).
+        cc = wall[c] ? CellClass::kUncertain : CellClass::kUnknown;
       } else if (p[c] <= fre) {
         cc = CellClass::kFree;
       } else {

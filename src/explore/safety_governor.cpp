@@ -30,39 +30,55 @@ void SafetyGovernor::takeHits(const LaserScan& scan, const MapView* view) {
   if (config_.hit_range_m <= 0.0) return;
   previous_hits_.swap(hits_);
   hits_.clear();
+  previous_contacts_.swap(contacts_);
+  contacts_.clear();
   const Pose2& s = scan.T_map_sensor;
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double r = scan.ranges_m[i];
     if (!std::isfinite(r) || r <= 0.0 || r > config_.hit_range_m || scan.isNoReturn(i)) continue;
     const double a = scan.beamAngleInMapRad(i);
     const Point2 hit{s.x_m + r * std::cos(a), s.y_m + r * std::sin(a)};
-    if (!inTheOpen(view, hit)) continue;  // a wall the view knows: the view's own check keeps the margin
-    hits_.push_back(hit);
+    if (inTheOpen(view, hit)) {
+      hits_.push_back(hit);
+    } else if (config_.contact_check) {
+      contacts_.push_back(hit);  // a wall the view knows: the view keeps the margin, this the contact
+    }
   }
 }
 
-std::vector<Point2> SafetyGovernor::hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
+std::vector<Point2> SafetyGovernor::inTheWay(const std::vector<Point2>* const (&hits)[2], const Pose2& pose, double v_mps,
+                                             double omega_radps, double reach_m, bool first_only) const {
   std::vector<Point2> out;
   if (config_.lookahead_s <= 0.0) return out;
-  const double reach = config_.robot_radius_m + config_.hit_margin_m;
   constexpr int kSamples = 5;  // along the look-ahead arc: 0.08 s apart at the default 0.4 s
   Point2 arc[kSamples];
   for (int k = 1; k <= kSamples; ++k) {
     arc[k - 1] = integrateUnicycle(pose, v_mps, omega_radps, config_.lookahead_s * k / kSamples).position();
   }
-  for (const std::vector<Point2>* hits : {&hits_, &previous_hits_}) {
-    for (const Point2& h : *hits) {
+  for (const std::vector<Point2>* list : hits) {
+    for (const Point2& h : *list) {
       const double now = distance(pose.position(), h);
       for (const Point2& q : arc) {
         const double d = distance(q, h);
-        if (d < reach && d < now) {
+        if (d < reach_m && d < now) {
           out.push_back(h);
+          if (first_only) return out;
           break;
         }
       }
     }
   }
   return out;
+}
+
+std::vector<Point2> SafetyGovernor::hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
+  const std::vector<Point2>* const lists[2] = {&hits_, &previous_hits_};
+  return inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m + config_.hit_margin_m, false);
+}
+
+bool SafetyGovernor::contactInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
+  const std::vector<Point2>* const lists[2] = {&contacts_, &previous_contacts_};
+  return !inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m, true).empty();
 }
 
 SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const {
@@ -72,6 +88,7 @@ SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const Velocity
   // The same turn slower, then on the spot towards the path (the follower's arc can swing wide
   // when the robot faces away from its path); if even the slowest arc is unsafe, stop and replan.
   std::vector<Point2> in_the_way;
+  bool contact = false;
   // A robot already within its radius of blocked view cells (a map update moved a wall band onto
   // it, or it squeezed past something the map does not hold) may still move away from them.
   const double clear_now_m = view.clearanceM(pose.position());
@@ -80,17 +97,22 @@ SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const Velocity
     const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.lookahead_s);
     const bool away = inside && view.clearanceM(ahead.position()) > clear_now_m;
     if (!away && !view.isSafe(ahead.position(), config_.robot_radius_m)) continue;
+    if (contactInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps)) {
+      contact = true;
+      continue;
+    }
     std::vector<Point2> hits = hitsInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps);
     if (!hits.empty()) {
       if (in_the_way.empty()) in_the_way = std::move(hits);
       continue;
     }
     out.intervened = scale < 1.0;
-    out.for_hit = !in_the_way.empty();
+    out.for_hit = !in_the_way.empty() || contact;
     out.command = {scale * cmd.v_mps, cmd.omega_radps};
     return out;
   }
   out.intervened = true;
+  out.for_hit = contact;
   if (!in_the_way.empty()) {
     // Something the map does not hold is in the way: into the view, and plan round it.
     out.for_hit = true;

@@ -126,7 +126,9 @@ TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) 
 
 // Single-cell specks (0.1 m: a chair leg; willow's floor plan has many) are smaller than the
 // map's kernel: the BHM smooths them away and the view holds their cells free. On willow from
-// (20, 30) with seed 4 the robot drove into one at 53 s; the raw-hit check keeps it off.
+// (20, 30) with seed 4 the robot drove into one at 53 s before the view needed a beam for free
+// space; now, with the look-ahead (view and raw hits) off it drives into the floor plan at 52 s,
+// and with it on (the defaults) it touches nothing and stops for raw hits.
 TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
   const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
   HE_SKIP_UNLESS_SHARED_DATA(path);
@@ -139,11 +141,15 @@ TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
     c.start = he::Pose2{20.0, 30.0, 0.0};
     c.max_time_s = 60.0;
     c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans on a loaded machine
-    if (!check) c.explorer.hit_safety_range_m = 0.0;
+    if (!check) {
+      c.explorer.hit_safety_range_m = 0.0;
+      c.explorer.safety_lookahead_s = 0.0;
+      c.explorer.stall_timeout_s = 0.0;
+    }
     return he::Mission(world, c).run();
   };
   const he::MissionResult without = mission(false);
-  EXPECT_GE(without.collisions, 1u) << "the speck the check is for";
+  EXPECT_GE(without.collisions, 1u) << "what the look-ahead is for";
   // Each collision is logged where and when it began: on the robot's path, within the mission.
   ASSERT_EQ(without.collision_events.size(), without.collisions);
   for (const auto& e : without.collision_events) {

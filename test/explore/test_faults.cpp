@@ -396,11 +396,13 @@ TEST(FaultyMission, PoseJitterWithinTheClearanceMargin) {
 }
 
 TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
-  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seed 1 the
-  // nearest-frontier planner ends in a room at 68 % ("no_frontiers" after its 10 recovery moves)
-  // unless it may make approach moves: the last frontier lay at the narrow end of a wedge of free
-  // space seen through a gap, with no configuration-space cell within the approach radius.
-  // Approach moves take the robot as near as the view allows and the next scans open the wedge.
+  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seed 9 the
+  // nearest-frontier planner ends at 54 % ("no_frontiers" after its 10 recovery moves) unless it
+  // may make approach moves: the last frontier lay at the narrow end of a wedge of free space seen
+  // through a gap, with no configuration-space cell within the approach radius. Approach moves
+  // take the robot as near as the view allows and the next scans open the wedge. (Seeds 1-8 and
+  // 10-12 explore without any approach since the view needs a beam for free space; seed 1 was the
+  // trap before, at 68 %.)
   const auto mission = [](std::uint64_t seed, bool approach) {
     he::MissionConfig c = missionConfig("nearest-frontier", seed);
     c.faults.pose_jitter_m = 0.02;
@@ -409,11 +411,11 @@ TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
     if (!approach) c.explorer.approach_min_gain_m = 1e9;
     return he::Mission(rooms(), c).run();
   };
-  const he::MissionResult with = mission(1, true);
-  expectExplored(with, "drifting pose jitter, nearest frontier, seed 1");
+  const he::MissionResult with = mission(9, true);
+  expectExplored(with, "drifting pose jitter, nearest frontier, seed 9");
   EXPECT_GE(with.approaches, 1u);
   EXPECT_LE(with.approaches, with.recoveries);
-  const he::MissionResult without = mission(1, false);
+  const he::MissionResult without = mission(9, false);
   EXPECT_EQ(without.approaches, 0u);
   EXPECT_LT(without.final_coverage, kCoverageGoal) << "the trap the approach moves get out of";
   EXPECT_EQ(without.stop_reason, "no_frontiers");
@@ -460,10 +462,9 @@ TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {
       EXPECT_TRUE(mission.sim().world().isSolid(mission.sim().world().geometry().cellX(o.centre.x_m),
                                                 mission.sim().world().geometry().cellY(o.centre.y_m)));
       // The explorer's map has it, once the robot had time to see it: an occupied cell within
-      // the square. Not one that appeared in the last seconds of the run, nor one that appeared
-      // after 90 %, in the exploration's end phase (approach and recovery moves, standing still
-      // between them: the map integrates scans as the robot moves).
-      if (r.time_s - o.time_s < kLearnObstacleS || !r.time_s_90 || o.time_s > *r.time_s_90) continue;
+      // the square; not one that appeared in the last seconds of the run. (Nearest frontier's
+      // obstacles now appear after 90 %, at 33 and 36 s of 67 s, and are learned too: p 0.98, 0.93.)
+      if (r.time_s - o.time_s < kLearnObstacleS) continue;
       ++learned;
       double p_max = 0.0;
       for (double dy = -0.5 * o.size_m; dy <= 0.5 * o.size_m + 1e-9; dy += 0.05) {

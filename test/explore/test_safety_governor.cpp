@@ -90,6 +90,25 @@ TEST_F(Room, ARawHitAheadSlowsOrStopsTheRobotButNotOneBehind) {
   EXPECT_FALSE(off.govern(pose, {0.5, 0.0}, view).intervened);
 }
 
+// A hit next to something the view holds (here a one-cell mark: a door jamb the map only just
+// knows) is no open hit to stop for with a margin, but the disc itself must not reach it.
+TEST_F(Room, HitsNextToKnownWallsAreCheckedForContactOnly) {
+  const he::MapView marked(map.map(), nullptr, he::MapViewConfig(), 1.0, {{5.25, 3.0}});
+  const he::Pose2 pose{4.5, 3.0, 0.0};
+  const he::LaserScan scan = speck(pose, 0.65);  // the hit at (5.15, 3.0): beside the mark
+  ASSERT_FALSE(he::inTheOpen(&marked, {5.15, 3.0}));
+  he::SafetyGovernor g(config);
+  g.takeHits(scan, &marked);
+  EXPECT_TRUE(g.hitsInTheWay(pose, 1.0, 0.0).empty());  // not in the open
+  EXPECT_FALSE(g.contactInTheWay(pose, 1.0, 0.0));       // 0.4 m ahead: the disc stops 0.25 m short
+  EXPECT_TRUE(g.contactInTheWay({4.8, 3.0, 0.0}, 1.0, 0.0));   // 0.35 m: the disc would reach it
+  EXPECT_FALSE(g.contactInTheWay({4.8, 3.0, 0.0}, -0.5, 0.0)); // backing away: never
+  config.contact_check = false;
+  he::SafetyGovernor off(config);
+  off.takeHits(scan, &marked);
+  EXPECT_FALSE(off.contactInTheWay({4.8, 3.0, 0.0}, 1.0, 0.0));
+}
+
 TEST_F(Room, HitsOnWallsTheViewKnowsAreLeftToTheView) {
   EXPECT_FALSE(he::inTheOpen(&view, {4.5, 4.95}));  // the north wall's band
   EXPECT_TRUE(he::inTheOpen(&view, {4.5, 3.0}));

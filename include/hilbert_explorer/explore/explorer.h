@@ -21,7 +21,8 @@
 /// (ScanToTrainingData), the robot's footprint around the sensor is free space (the robot stands
 /// there): free points on a disc of `footprint_free_radius_m` (0: none). Without them the BHM has
 /// no data within half a free-point spacing of the sensor and the robot would stand in unknown
-/// space. Integrated scans also update the frontier-dynamics memory (map_view.h).
+/// space. Integrated scans also update the frontier-dynamics memory (map_view.h) and the beam
+/// coverage (beam_coverage.h: the view reads a cell free only where a beam reached it).
 /// The free points' random offsets are keyed on the scan's pose and its stamp on the explorer's
 /// clock (training_data.h; see below).
 ///
@@ -76,7 +77,9 @@
 /// The continuous map smooths away what is smaller than its kernel (a chair leg, a single-cell
 /// speck of a floor plan), and the view would drive the robot into it. A hit that stops the robot
 /// so becomes an obstacle mark for `hit_mark_memory_s` (not renewed), so the next cycle plans
-/// round it. O(hits x 5 arc samples) per step.
+/// round it. The other raw hits, next to walls the view holds, are checked for contact only (the
+/// disc itself, `hit_contact_check`): the map rounds a door jamb's end and the disc would clip it.
+/// O(hits x 5 arc samples) per step.
 ///
 /// ## Never stuck
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
@@ -102,7 +105,8 @@
 ///   path to the reachable cell nearest to a frontier cell that is not blacklisted, when that is
 ///   at least `approach_min_gain_m` nearer than the robot is (the next scans see the frontier
 ///   from there; one distance transform, O(view cells)); else recovery moves as above. Up to
-///   `max_recoveries` of either in a row, each followed by a fresh look.
+///   `max_recoveries` of either in a row, each followed by a fresh look; a move under way is
+///   followed to its end (unless blocked), not replaced by a new one at every cycle.
 /// - The robot does not move although it is told to (a bumper, a wheel against something no sensor
 ///   saw: in the simulator, a collision): a command of at least `stall_min_speed_mps` forwards or
 ///   backwards held for `stall_timeout_s` while the measured pose moved less than
@@ -124,6 +128,7 @@
 
 #include "hilbert_explorer/control/pure_pursuit.h"
 #include "hilbert_explorer/control/unicycle.h"
+#include "hilbert_explorer/explore/beam_coverage.h"
 #include "hilbert_explorer/explore/frontiers.h"
 #include "hilbert_explorer/explore/goal_monitor.h"
 #include "hilbert_explorer/explore/map_view.h"
@@ -156,6 +161,7 @@ class Explorer {
     double safety_lookahead_s = 0.4;        ///< >= 0 (0: no look-ahead check)
     double hit_safety_range_m = 1.0;        ///< >= 0: scan hits this close to the sensor are checked (0: none)
     double hit_safety_margin_m = 0.03;      ///< >= 0: kept between the robot's disc and a hit
+    bool hit_contact_check = true;          ///< hits next to known walls are checked for contact (safety_governor.h)
     double hit_mark_memory_s = 3.0;         ///< >= 0: how long a hit that stopped the robot stays marked
     double progress_timeout_s = 30.0;       ///< > 0
     double progress_min_m = 0.25;           ///< > 0: getting this much closer to the goal is progress
@@ -253,6 +259,8 @@ class Explorer {
 
   const RealTimeHilbertMap& map() const { return map_; }
   const FrontierDynamicsMemory& frontierMemory() const { return fd_memory_; }
+  /// The cells the integrated scans' beams reached (beam_coverage.h).
+  const BeamCoverage& beamCoverage() const { return beams_; }
   /// The last cycle's view and frontiers (null before the first cycle).
   const MapView* lastView() const { return view_.get(); }
   const FrontierSet* lastFrontiers() const { return frontiers_ ? &*frontiers_ : nullptr; }
@@ -284,6 +292,7 @@ class Explorer {
   RealTimeHilbertMap map_;
   ScanToTrainingData to_points_;
   FrontierDynamicsMemory fd_memory_;
+  BeamCoverage beams_;
   ScanIntake intake_;
   IntegrationGate gate_;
   ObstacleMemory obstacles_;

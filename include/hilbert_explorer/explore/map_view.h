@@ -15,7 +15,12 @@
 ///     map crosses from free to occupied along every wall. Neither free nor unknown: not driven
 ///     through and not a frontier (with "p in between = unknown", every wall would be lined with
 ///     false frontiers);
-///   - kUnknown: never predicted, or in between and away from walls: no data, or too little.
+///   - kUnknown: never predicted, or in between and away from walls: no data, or too little; and,
+///     given the explorer's beam coverage (beam_coverage.h, `free_needs_a_beam`), every cell no beam
+///     reached that would be free, away from walls: the map's smoothing reads free a little beyond
+///     what the beams saw (behind a pillar, round a shelf end), where then no frontier would
+///     appear. Such a cell within `wall_band_m` of an occupied one is kUncertain (the end face of a
+///     wall seen edge-on: nothing behind it to see).
 ///
 /// ## Motion: unknown space is an obstacle
 /// The robot only drives through known-free space: `blocked` marks every cell that is not kFree,
@@ -54,6 +59,8 @@
 
 namespace hilbert_explorer {
 
+class BeamCoverage;
+
 /// Class of one view cell (see the file comment).
 enum class CellClass : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2, kUncertain = 3 };
 
@@ -66,6 +73,10 @@ struct MapViewConfig {
   /// The least margin a path may keep, in a passage too narrow for clearance_margin_m (a doorway
   /// the map's smooth walls make look narrower than it is), in [0, clearance_margin_m].
   double passage_margin_m = 0.02;
+  /// With the explorer's beam coverage (beam_coverage.h): a cell no beam reached is never free:
+  /// unknown, or uncertain near a wall, so the space the map's smoothing spreads free into (behind
+  /// a pillar, round a shelf end) gives frontiers.
+  bool free_needs_a_beam = true;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// robot_radius_m + clearance_margin_m: the disc that must stay in free space.
@@ -106,8 +117,10 @@ class MapView {
   /// are kOccupied whatever the map predicts: laser hits on something the map has not learned yet
   /// (an obstacle that appeared where the map is confident of free space: the Explorer's obstacle
   /// marks, explorer.h). O(points) on top of the rest.
+  /// `beam_coverage` (may be null: every cell counts as covered) says which cells a beam reached
+  /// (MapViewConfig::free_needs_a_beam).
   MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, const MapViewConfig& config, double pad_m = 1.0,
-          const std::vector<Point2>& seen_obstacles = {});
+          const std::vector<Point2>& seen_obstacles = {}, const BeamCoverage* beam_coverage = nullptr);
 
   const GridGeometry& geometry() const { return geometry_; }
   const MapViewConfig& config() const { return config_; }

@@ -16,6 +16,11 @@
 ///   an arc that brings the disc within `hit_margin_m` of one, nearer than it is now, is unsafe
 ///   whatever the view says. The hits that stopped the robot are handed back to be marked
 ///   (obstacle_memory.h), so the next cycle plans round them.
+/// - **Contacts** (`contact_check`): the other raw hits within `hit_range_m`, next to walls the view
+///   holds, are checked for contact only: an arc that brings the disc itself (no margin) onto one,
+///   nearer than it is now, is unsafe. The smooth map rounds a thin wall's end (a door jamb, a wall
+///   that ends where the map turns to unmapped space) and the disc would clip it; they are never
+///   marked (a mark on a jamb would close the doorway).
 /// O(hits x 5 arc samples) per command.
 #include <vector>
 
@@ -37,6 +42,7 @@ class SafetyGovernor {
     double hit_range_m = 1.0;              ///< >= 0: hits this close to the sensor are checked (0: none)
     double hit_margin_m = 0.03;            ///< >= 0: kept between the disc and a hit
     double max_angular_speed_radps = 1.5;  ///< >= 0: the turn on the spot
+    bool contact_check = true;             ///< check the hits next to known walls for contact (file comment)
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
@@ -58,14 +64,20 @@ class SafetyGovernor {
   void takeHits(const LaserScan& scan, const MapView* view);
   /// `cmd` at `pose`, checked against `view` and the kept hits (file comment). O(hits).
   Verdict govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
-  /// The kept hits that the arc (v, omega) from `pose` brings within the disc plus hit_margin_m,
-  /// nearer than they are now; empty when the arc is clear of them.
+  /// The kept hits in the open that the arc (v, omega) from `pose` brings within the disc plus
+  /// hit_margin_m, nearer than they are now; empty when the arc is clear of them.
   std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
+  /// Whether the arc brings the disc onto a kept hit next to a known wall (contact_check).
+  bool contactInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
   const Config& config() const { return config_; }
 
  private:
   Config config_;
-  std::vector<Point2> hits_, previous_hits_;  ///< of the newest scan and the one before
+  std::vector<Point2> hits_, previous_hits_;  ///< in the open, of the newest scan and the one before
+  std::vector<Point2> contacts_, previous_contacts_;  ///< next to known walls, the same two scans
+  /// Of `hits`, those the arc brings within `reach_m` of the disc's centre, nearer than now.
+  std::vector<Point2> inTheWay(const std::vector<Point2>* const (&hits)[2], const Pose2& pose, double v_mps, double omega_radps,
+                               double reach_m, bool first_only) const;
 };
 
 }  // namespace hilbert_explorer

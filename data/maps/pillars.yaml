@@ -1,0 +1,7 @@
+image: pillars.png
+resolution: 0.05
+origin: [-0.5, -0.5, 0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+start: [0.7, 2.3, 0]
