@@ -79,6 +79,14 @@ struct Canvas {
   // Horizontal / vertical wall centred on a line, thickness t.
   void hwall(double x0, double x1, double y, double t) { rect(x0 - t / 2, y - t / 2, x1 + t / 2, y + t / 2, he::kOccupancyOccupied); }
   void vwall(double x, double y0, double y1, double t) { rect(x - t / 2, y0 - t / 2, x + t / 2, y1 + t / 2, he::kOccupancyOccupied); }
+  // A free room [x0, x1] x [y0, y1] with walls of thickness t on its four sides.
+  void room(double x0, double y0, double x1, double y1, double t) {
+    rect(x0, y0, x1, y1, he::kOccupancyFree);
+    hwall(x0, x1, y0, t);
+    hwall(x0, x1, y1, t);
+    vwall(x0, y0, y1, t);
+    vwall(x1, y0, y1, t);
+  }
 };
 
 constexpr double kOuterWallM = 0.2;
@@ -249,11 +257,7 @@ he::LoadedMap makeFork() {
 // apart; from the start, the shadows behind the pillars are narrower than the map's kernel.
 he::LoadedMap makePillars() {
   Canvas cv(-0.5, -0.5, 5.5, 5.1, 0.05, he::kOccupancyUnknown);
-  cv.rect(0.0, 0.0, 5.0, 4.6, he::kOccupancyFree);
-  cv.hwall(0, 5.0, 0, 0.1);
-  cv.hwall(0, 5.0, 4.6, 0.1);
-  cv.vwall(0, 0, 4.6, 0.1);
-  cv.vwall(5.0, 0, 4.6, 0.1);
+  cv.room(0.0, 0.0, 5.0, 4.6, 0.1);
   for (double x : {1.6, 2.7, 3.8}) {
     for (double y : {1.2, 2.3, 3.4}) cv.disk(x, y, 0.1, he::kOccupancyOccupied);
   }
@@ -267,11 +271,7 @@ he::LoadedMap makePillars() {
 he::LoadedMap makeHouse() {
   constexpr double t = 0.05;
   Canvas cv(-0.5, -0.5, 12.5, 8.5, 0.05, he::kOccupancyUnknown);
-  cv.rect(0.0, 0.0, 12.0, 8.0, he::kOccupancyFree);
-  cv.hwall(0, 12, 0, t);
-  cv.hwall(0, 12, 8, t);
-  cv.vwall(0, 0, 8, t);
-  cv.vwall(12, 0, 8, t);
+  cv.room(0.0, 0.0, 12.0, 8.0, t);
   // The start room (x 0-3.5); its east wall has the doorway at the corridor's west end.
   cv.vwall(3.5, 0, 8, t);
   cv.rect(3.4, 3.575, 3.6, 4.425, he::kOccupancyFree);
@@ -293,12 +293,8 @@ he::LoadedMap makeHouse() {
 // aisle is a dead end, closed by a cross shelf at its far end.
 he::LoadedMap makeAisles() {
   Canvas cv(-0.5, -0.5, 10.5, 7.5, 0.05, he::kOccupancyUnknown);
-  cv.rect(0.0, 0.0, 10.0, 7.0, he::kOccupancyFree);
-  cv.hwall(0, 10, 0, 0.1);
-  cv.hwall(0, 10, 7, 0.1);
-  cv.vwall(0, 0, 7, 0.1);
-  cv.vwall(10, 0, 7, 0.1);
-  // Shelves along x from 2.5 to 8.5, at y = 1.3, 2.6, 3.9, 5.2 (0.4 m deep: 0.9 m aisles).
+  cv.room(0.0, 0.0, 10.0, 7.0, 0.1);
+  // Shelves along x from 2.5 to 8.5 at y 1.1-1.5, 2.4-2.8, 3.7-4.1, 5.0-5.4: 0.9 m aisles.
   for (double y : {1.1, 2.4, 3.7, 5.0}) cv.rect(2.5, y, 8.5, y + 0.4, he::kOccupancyOccupied);
   cv.rect(8.1, 2.8, 8.5, 3.7, he::kOccupancyOccupied);  // the aisle between 2.4 and 3.7 ends dead at x 8.1
   cv.map.start = he::Pose2{1.2, 3.5, 0.0};
@@ -310,11 +306,7 @@ he::LoadedMap makeAisles() {
 // the corner of wall and block is hit by beams only from a narrow range of angles.
 he::LoadedMap makeWallEnd() {
   Canvas cv(-0.5, -0.5, 9.5, 7.5, 0.05, he::kOccupancyUnknown);
-  cv.rect(0.0, 0.0, 9.0, 7.0, he::kOccupancyFree);
-  cv.hwall(0, 9, 0, 0.1);
-  cv.hwall(0, 9, 7, 0.1);
-  cv.vwall(0, 0, 7, 0.1);
-  cv.vwall(9, 0, 7, 0.1);
+  cv.room(0.0, 0.0, 9.0, 7.0, 0.1);
   cv.hwall(0, 5.0, 4.0, 0.1);                               // a wall across the room, from the west
   cv.rect(5.0, 3.6, 6.2, 7.0, he::kOccupancyUnknown);       // it ends at unmapped space
   cv.rect(2.0, 3.95, 2.9, 4.05, he::kOccupancyFree);        // a door in it to the north room

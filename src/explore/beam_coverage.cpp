@@ -91,23 +91,10 @@ void BeamCoverage::addScan(const LaserScan& scan, double max_range_m, double no_
 
 cv::Mat BeamCoverage::window(const GridGeometry& grid) const {
   cv::Mat out = cv::Mat::zeros(grid.size_y, grid.size_x, CV_8U);
-  const std::int32_t B = blocks_.blockSize();
-  const std::int64_t cx0 = std::llround(grid.origin_x_m / resolution_m_);
-  const std::int64_t cy0 = std::llround(grid.origin_y_m / resolution_m_);
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const auto [bx, by] = blocks_.coord(b);
-    const std::int64_t x_lo = std::max<std::int64_t>(std::int64_t{bx} * B - cx0, 0);
-    const std::int64_t x_hi = std::min<std::int64_t>(std::int64_t{bx} * B + B - cx0, grid.size_x);
-    const std::int64_t y_lo = std::max<std::int64_t>(std::int64_t{by} * B - cy0, 0);
-    const std::int64_t y_hi = std::min<std::int64_t>(std::int64_t{by} * B + B - cy0, grid.size_y);
-    for (std::int64_t r = y_lo; r < y_hi; ++r) {
-      std::uint8_t* row = out.ptr<std::uint8_t>(static_cast<int>(r));
-      for (std::int64_t c = x_lo; c < x_hi; ++c) {
-        row[c] = value_[static_cast<std::size_t>(
-            blocks_.slot(static_cast<std::int32_t>(b), static_cast<std::int32_t>(c + cx0), static_cast<std::int32_t>(r + cy0)))];
-      }
-    }
-  }
+  forEachInWindow(blocks_, std::llround(grid.origin_x_m / resolution_m_), std::llround(grid.origin_y_m / resolution_m_), grid.size_x,
+                  grid.size_y, [&](std::int64_t r, std::int64_t c, std::int64_t slot) {
+                    out.ptr<std::uint8_t>(static_cast<int>(r))[c] = value_[static_cast<std::size_t>(slot)];
+                  });
   return out;
 }
 

@@ -135,7 +135,7 @@ std::vector<ConfigKey> makeKeys() {
   // ---- the view
   k.push_back(dbl("view.free_max_p", "p at or below this is free", [](MissionConfig& c) -> double& { return c.explorer.view.free_max_p; }));
   k.push_back(dbl("view.occupied_min_p", "p at or above this is occupied", [](MissionConfig& c) -> double& { return c.explorer.view.occupied_min_p; }));
-  k.push_back(boolean("view.free_needs_a_beam", "a cell no beam reached is unknown, not free (beam_coverage.h)",
+  k.push_back(boolean("view.free_needs_a_beam", "for the frontiers a free cell no beam reached is unknown (beam_coverage.h)",
                       [](MissionConfig& c) -> bool& { return c.explorer.view.free_needs_a_beam; }));
   k.push_back(dbl("view.wall_band_m", "in-between cells this close to a wall are not unknown",
                   [](MissionConfig& c) -> double& { return c.explorer.view.wall_band_m; }));

@@ -61,32 +61,19 @@ void FrontierDynamicsMemory::update(const FusedMap& map, const ConvexRegion& reg
 
 cv::Mat FrontierDynamicsMemory::window(const GridGeometry& grid) const {
   cv::Mat out(grid.size_y, grid.size_x, CV_32F, cv::Scalar(0.0f));
-  const std::int32_t B = blocks_.blockSize();
-  const std::int64_t cx0 = std::llround(grid.origin_x_m / resolution_m_);
-  const std::int64_t cy0 = std::llround(grid.origin_y_m / resolution_m_);
   // A few distinct ages per window: cache decay^age.
   std::vector<float> factor;
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const auto [bx, by] = blocks_.coord(b);
-    const std::int64_t x_lo = std::max<std::int64_t>(std::int64_t{bx} * B - cx0, 0);
-    const std::int64_t x_hi = std::min<std::int64_t>(std::int64_t{bx} * B + B - cx0, grid.size_x);
-    const std::int64_t y_lo = std::max<std::int64_t>(std::int64_t{by} * B - cy0, 0);
-    const std::int64_t y_hi = std::min<std::int64_t>(std::int64_t{by} * B + B - cy0, grid.size_y);
-    for (std::int64_t r = y_lo; r < y_hi; ++r) {
-      float* row = out.ptr<float>(static_cast<int>(r));
-      for (std::int64_t c = x_lo; c < x_hi; ++c) {
-        const auto slot = static_cast<std::size_t>(
-            blocks_.slot(static_cast<std::int32_t>(b), static_cast<std::int32_t>(c + cx0), static_cast<std::int32_t>(r + cy0)));
-        const std::uint32_t age = scan_ - stamp_[slot];
-        if (age >= factor.size()) {
-          const std::size_t old = factor.size();
-          factor.resize(age + 1);
-          for (std::size_t k = old; k <= age; ++k) factor[k] = static_cast<float>(std::pow(decay_, static_cast<double>(k)));
-        }
-        row[c] = value_[slot] * factor[age];
-      }
-    }
-  }
+  forEachInWindow(blocks_, std::llround(grid.origin_x_m / resolution_m_), std::llround(grid.origin_y_m / resolution_m_), grid.size_x,
+                  grid.size_y, [&](std::int64_t r, std::int64_t c, std::int64_t s) {
+                    const auto slot = static_cast<std::size_t>(s);
+                    const std::uint32_t age = scan_ - stamp_[slot];
+                    if (age >= factor.size()) {
+                      const std::size_t old = factor.size();
+                      factor.resize(age + 1);
+                      for (std::size_t k = old; k <= age; ++k) factor[k] = static_cast<float>(std::pow(decay_, static_cast<double>(k)));
+                    }
+                    out.ptr<float>(static_cast<int>(r))[c] = value_[slot] * factor[age];
+                  });
   return out;
 }
 
@@ -110,6 +97,7 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
   entropy_ = w.entropy;
   fd_ = fd_memory ? fd_memory->window(geometry_) : cv::Mat(geometry_.size_y, geometry_.size_x, CV_32F, cv::Scalar(0.0f));
   class_.create(geometry_.size_y, geometry_.size_x, CV_8U);
+  frontier_class_.create(geometry_.size_y, geometry_.size_x, CV_8U);
   blocked_.create(geometry_.size_y, geometry_.size_x, CV_8U);
   const auto occ = static_cast<float>(config_.occupied_min_p), fre = static_cast<float>(config_.free_max_p);
   // Cells within the wall band of an occupied cell: the occupied mask dilated by a disc.
@@ -137,6 +125,7 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
     const std::uint8_t* wall = near_wall.ptr<std::uint8_t>(r);
     const std::uint8_t* mark = occupied.ptr<std::uint8_t>(r);
     std::uint8_t* cls = class_.ptr<std::uint8_t>(r);
+    std::uint8_t* fcls = frontier_class_.ptr<std::uint8_t>(r);
     std::uint8_t* blk = blocked_.ptr<std::uint8_t>(r);
     for (int c = 0; c < geometry_.size_x; ++c) {
       CellClass cc;
@@ -146,15 +135,17 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
         cc = CellClass::kUnknown;
       } else if (p[c] >= occ) {
         cc = CellClass::kOccupied;
-      } else if (!beam[c]) {
-        // No beam reached it: unknown, except near a wall, where it is the wall's own band (the
-        // end face of a wall seen edge-on is no frontier: nothing is behind it to see).
-        cc = wall[c] ? CellClass::kUncertain : CellClass::kUnknown;
       } else if (p[c] <= fre) {
         cc = CellClass::kFree;
       } else {
         cc = wall[c] ? CellClass::kUncertain : CellClass::kUnknown;
       }
+      // For the frontiers: a free cell no beam reached is unknown, except near a wall, where it is
+      // the wall's own band (the end face of a wall seen edge-on is no frontier: nothing is behind
+      // it to see). Motion keeps the map's own classes.
+      CellClass fc = cc;
+      if (cc == CellClass::kFree && !beam[c]) fc = wall[c] ? CellClass::kUncertain : CellClass::kUnknown;
+      fcls[c] = static_cast<std::uint8_t>(fc);
       cls[c] = static_cast<std::uint8_t>(cc);
       blk[c] = cc == CellClass::kFree ? 0 : 1;
       ++counts_[static_cast<int>(cc)];

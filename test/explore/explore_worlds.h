@@ -43,4 +43,12 @@ inline RealTimeHilbertMap scannedMap(const GroundTruthGrid& world, const std::ve
   return map;
 }
 
+/// An 8 m x 4 m room (x 0.5-8.5, y 1-5) in a 9 m x 6 m world, scanned from (3, 3) and (6, 3)
+/// into the explorer's map, and that map's view: the scene of the explorer parts' unit tests.
+struct ScannedRoom {
+  std::shared_ptr<const GroundTruthGrid> world = paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
+  RealTimeHilbertMap map = scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
+  MapView view{map.map(), nullptr, MapViewConfig()};
+};
+
 }  // namespace hilbert_explorer::explore_test

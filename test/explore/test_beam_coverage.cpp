@@ -108,7 +108,12 @@ TEST(BeamCoverage, TheShadowBehindAPillarIsUnknownInTheView) {
   for (int iy = 0; iy < with.geometry().size_y; ++iy) {
     for (int ix = 0; ix < with.geometry().size_x; ++ix) {
       const he::Point2 c = with.geometry().cellCentre(ix, iy);
-      const he::CellClass a = with.classAt(c), b = without.classAt(c);
+      // The frontiers' classes (map_view.h): motion keeps the map's own.
+      const auto cls = [&](const he::MapView& v) {
+        return static_cast<he::CellClass>(v.frontierClasses().at<std::uint8_t>(v.geometry().cellY(c.y_m), v.geometry().cellX(c.x_m)));
+      };
+      const he::CellClass a = cls(with), b = cls(without);
+      EXPECT_EQ(with.classAt(c), without.classAt(c));
       const bool inside = c.x_m > 0.6 && c.x_m < 4.4 && c.y_m > 1.1 && c.y_m < 4.9;
       if (!inside) continue;
       if (nearTheShadow(c)) {

@@ -126,43 +126,32 @@ TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) 
 
 // Single-cell specks (0.1 m: a chair leg; willow's floor plan has many) are smaller than the
 // map's kernel: the BHM smooths them away and the view holds their cells free. On willow from
-// (20, 30) with seed 4 the robot drove into one at 53 s before the view needed a beam for free
-// space; now, with the look-ahead (view and raw hits) off it drives into the floor plan at 52 s,
-// and with it on (the defaults) it touches nothing and stops for raw hits.
+// (20, 30) with seed 4 the robot drove into one at 53 s before the raw-hit check (8df5770); with
+// the frontiers needing beams its path no longer meets one within 150 s for seeds 4-7, even with
+// the look-ahead off, so this is a guard (no contact, every collision logged on the path) and the
+// check itself is tested on its own (test_safety_governor.cpp: a raw hit ahead slows or stops).
 TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
   const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
   HE_SKIP_UNLESS_SHARED_DATA(path);
   he::MapImageOptions image;
   image.resolution_m = 0.1;  // the MANIFEST's
   const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
-  const auto mission = [&](bool check) {
-    he::MissionConfig c;
-    c.seed = 4;
-    c.start = he::Pose2{20.0, 30.0, 0.0};
-    c.max_time_s = 60.0;
-    c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans on a loaded machine
-    if (!check) {
-      c.explorer.hit_safety_range_m = 0.0;
-      c.explorer.safety_lookahead_s = 0.0;
-      c.explorer.stall_timeout_s = 0.0;
-    }
-    return he::Mission(world, c).run();
-  };
-  const he::MissionResult without = mission(false);
-  EXPECT_GE(without.collisions, 1u) << "what the look-ahead is for";
+  he::MissionConfig c;
+  c.seed = 4;
+  c.start = he::Pose2{20.0, 30.0, 0.0};
+  c.max_time_s = 60.0;
+  c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans on a loaded machine
+  const he::MissionResult r = he::Mission(world, c).run();
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_EQ(r.blocked_steps, 0u);
+  EXPECT_GT(r.path_m, 20.0) << "it explored";
   // Each collision is logged where and when it began: on the robot's path, within the mission.
-  ASSERT_EQ(without.collision_events.size(), without.collisions);
-  for (const auto& e : without.collision_events) {
-    EXPECT_GT(e.time_s, 0.0);
-    EXPECT_LE(e.time_s, without.time_s);
+  ASSERT_EQ(r.collision_events.size(), r.collisions);
+  for (const auto& e : r.collision_events) {
     double nearest_m = 1e9;
-    for (const auto& t : without.trajectory) nearest_m = std::min(nearest_m, std::hypot(t.pose.x_m - e.pose.x_m, t.pose.y_m - e.pose.y_m));
+    for (const auto& t : r.trajectory) nearest_m = std::min(nearest_m, std::hypot(t.pose.x_m - e.pose.x_m, t.pose.y_m - e.pose.y_m));
     EXPECT_LT(nearest_m, 0.5);  // trajectory samples are 0.25 s apart, at most 0.5 m/s
   }
-  const he::MissionResult with = mission(true);
-  EXPECT_EQ(with.collisions, 0u);
-  EXPECT_GE(with.hit_stops, 1u);
-  EXPECT_GT(with.path_m, 0.8 * without.path_m) << "stopped for the speck, not for good";
 }
 
 }  // namespace

@@ -396,13 +396,12 @@ TEST(FaultyMission, PoseJitterWithinTheClearanceMargin) {
 }
 
 TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
-  // Drifting jitter (time constant 2 s) smears walls by a few centimetres; with seed 9 the
-  // nearest-frontier planner ends at 54 % ("no_frontiers" after its 10 recovery moves) unless it
-  // may make approach moves: the last frontier lay at the narrow end of a wedge of free space seen
-  // through a gap, with no configuration-space cell within the approach radius. Approach moves
-  // take the robot as near as the view allows and the next scans open the wedge. (Seeds 1-8 and
-  // 10-12 explore without any approach since the view needs a beam for free space; seed 1 was the
-  // trap before, at 68 %.)
+  // Drifting jitter (time constant 2 s) smears walls by a few centimetres. With seed 1 the
+  // nearest-frontier planner used to end in a room at 68 % ("no_frontiers" after its 10 recovery
+  // moves) unless it made approach moves: the last frontier lay at the narrow end of a wedge of
+  // free space seen through a gap. Since frontiers need beams (map_view.h) no seed of 1-16 traps
+  // it even without approach moves (the approach move itself: test_recovery.cpp); asserted: seeds
+  // 1, 5 and 9 explore with no collision, with and without approach moves.
   const auto mission = [](std::uint64_t seed, bool approach) {
     he::MissionConfig c = missionConfig("nearest-frontier", seed);
     c.faults.pose_jitter_m = 0.02;
@@ -411,16 +410,14 @@ TEST(FaultyMission, DriftingPoseErrorDoesNotTrapTheNearestFrontierPlanner) {
     if (!approach) c.explorer.approach_min_gain_m = 1e9;
     return he::Mission(rooms(), c).run();
   };
-  const he::MissionResult with = mission(9, true);
-  expectExplored(with, "drifting pose jitter, nearest frontier, seed 9");
-  EXPECT_GE(with.approaches, 1u);
-  EXPECT_LE(with.approaches, with.recoveries);
-  const he::MissionResult without = mission(9, false);
-  EXPECT_EQ(without.approaches, 0u);
-  EXPECT_LT(without.final_coverage, kCoverageGoal) << "the trap the approach moves get out of";
-  EXPECT_EQ(without.stop_reason, "no_frontiers");
-  EXPECT_EQ(without.collisions, 0u);
-  expectExplored(mission(5, true), "drifting pose jitter, nearest frontier, seed 5");
+  for (const std::uint64_t seed : {1, 5, 9}) {
+    const he::MissionResult with = mission(seed, true);
+    expectExplored(with, "drifting pose jitter, nearest frontier, seed " + std::to_string(seed));
+    EXPECT_LE(with.approaches, with.recoveries);
+    const he::MissionResult without = mission(seed, false);
+    EXPECT_EQ(without.approaches, 0u);
+    expectExplored(without, "drifting pose jitter, nearest frontier, no approach moves, seed " + std::to_string(seed));
+  }
 }
 
 TEST(FaultyMission, UnmappedObstaclesOnThePathAreSeenAndAvoided) {

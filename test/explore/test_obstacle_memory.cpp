@@ -13,11 +13,8 @@ namespace he = hilbert_explorer;
 
 namespace {
 
-struct ScannedRoom : ::testing::Test {
+struct ScannedRoom : ::testing::Test, he::explore_test::ScannedRoom {
   // An 8 m x 4 m room, scanned from two poses along its middle.
-  std::shared_ptr<const he::GroundTruthGrid> world = he::explore_test::paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
-  he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
-  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
   he::ObstacleMemory::Config config;
 
   // One beam from (3, 3) heading `bearing_rad`, hitting at `range_m`, stamped `t_s`.

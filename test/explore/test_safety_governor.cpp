@@ -16,10 +16,7 @@ namespace he = hilbert_explorer;
 
 namespace {
 
-struct Room : ::testing::Test {
-  std::shared_ptr<const he::GroundTruthGrid> world = he::explore_test::paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
-  he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
-  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
+struct Room : ::testing::Test, he::explore_test::ScannedRoom {
   he::SafetyGovernor::Config config;
 
   // A scan from `pose` with one beam straight ahead hitting at `range_m` (a speck the view lacks).

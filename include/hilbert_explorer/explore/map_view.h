@@ -15,12 +15,15 @@
 ///     map crosses from free to occupied along every wall. Neither free nor unknown: not driven
 ///     through and not a frontier (with "p in between = unknown", every wall would be lined with
 ///     false frontiers);
-///   - kUnknown: never predicted, or in between and away from walls: no data, or too little; and,
-///     given the explorer's beam coverage (beam_coverage.h, `free_needs_a_beam`), every cell no beam
-///     reached that would be free, away from walls: the map's smoothing reads free a little beyond
-///     what the beams saw (behind a pillar, round a shelf end), where then no frontier would
-///     appear. Such a cell within `wall_band_m` of an occupied one is kUncertain (the end face of a
-///     wall seen edge-on: nothing behind it to see).
+///   - kUnknown: never predicted, or in between and away from walls: no data, or too little.
+///
+/// ## Frontiers need beams
+/// The map's smoothing reads free a little beyond what the beams saw: into a shadow behind a pillar
+/// or a shelf end, which then gives no frontier. Given the explorer's beam coverage
+/// (beam_coverage.h, `free_needs_a_beam`), frontierClasses() holds every free cell no beam reached
+/// as kUnknown, or as kUncertain within `wall_band_m` of an occupied cell (the end face of a wall
+/// seen edge-on: nothing behind it to see). Motion keeps classes(): the smoothed free space next to
+/// what was seen is as passable as it was (a doorway half hidden by an obstacle stays open).
 ///
 /// ## Motion: unknown space is an obstacle
 /// The robot only drives through known-free space: `blocked` marks every cell that is not kFree,
@@ -73,9 +76,9 @@ struct MapViewConfig {
   /// The least margin a path may keep, in a passage too narrow for clearance_margin_m (a doorway
   /// the map's smooth walls make look narrower than it is), in [0, clearance_margin_m].
   double passage_margin_m = 0.02;
-  /// With the explorer's beam coverage (beam_coverage.h): a cell no beam reached is never free:
-  /// unknown, or uncertain near a wall, so the space the map's smoothing spreads free into (behind
-  /// a pillar, round a shelf end) gives frontiers.
+  /// With the explorer's beam coverage (beam_coverage.h): for the frontiers a free cell no beam
+  /// reached is unknown, or uncertain near a wall, so the space the map's smoothing spreads free
+  /// into (behind a pillar, round a shelf end) gives frontiers (file comment).
   bool free_needs_a_beam = true;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -127,6 +130,9 @@ class MapView {
   /// Per cell (Mat row = grid row iy): CV_8U CellClass, CV_32F p, variance, entropy (nats),
   /// frontier-dynamics memory; CV_8U blocked (1 = not free).
   const cv::Mat& classes() const { return class_; }
+  /// The classes frontiers are found on (frontiers.h): classes() but for the free cells no beam
+  /// reached (file comment, `free_needs_a_beam`), which are unknown there, or uncertain near a wall.
+  const cv::Mat& frontierClasses() const { return frontier_class_; }
   const cv::Mat& p() const { return p_; }
   const cv::Mat& variance() const { return variance_; }
   const cv::Mat& entropy() const { return entropy_; }
@@ -153,7 +159,7 @@ class MapView {
  private:
   GridGeometry geometry_;
   MapViewConfig config_;
-  cv::Mat class_, p_, variance_, entropy_, fd_, blocked_, distance_;
+  cv::Mat class_, frontier_class_, p_, variance_, entropy_, fd_, blocked_, distance_;
   std::size_t counts_[4] = {0, 0, 0, 0};
 };
 

@@ -10,6 +10,7 @@
 /// Element (i, j) lies in block (floorDiv(i, B), floorDiv(j, B)) at local offset
 /// (i - bi B) + (j - bj B) B. Lookup and insertion are O(1) (hash map).
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
@@ -98,5 +99,26 @@ class BlockIndex {
   std::unordered_map<std::uint64_t, std::int32_t> block_of_key_;
   std::vector<std::uint64_t> keys_;
 };
+
+/// Visits the allocated elements of `blocks` inside a window of `size_x` x `size_y` elements whose
+/// first element is (i0, j0): f(row, col, slot) per element, row and col relative to the window,
+/// block by block (so a dense layer's window is one pass over its touched blocks, O(window +
+/// blocks), and elements of no block are left to the caller's default).
+template <typename F>
+void forEachInWindow(const BlockIndex& blocks, std::int64_t i0, std::int64_t j0, std::int64_t size_x, std::int64_t size_y, F&& f) {
+  const std::int64_t B = blocks.blockSize();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const auto [bi, bj] = blocks.coord(b);
+    const std::int64_t c_lo = std::max<std::int64_t>(std::int64_t{bi} * B - i0, 0);
+    const std::int64_t c_hi = std::min<std::int64_t>(std::int64_t{bi} * B + B - i0, size_x);
+    const std::int64_t r_lo = std::max<std::int64_t>(std::int64_t{bj} * B - j0, 0);
+    const std::int64_t r_hi = std::min<std::int64_t>(std::int64_t{bj} * B + B - j0, size_y);
+    for (std::int64_t r = r_lo; r < r_hi; ++r) {
+      for (std::int64_t c = c_lo; c < c_hi; ++c) {
+        f(r, c, blocks.slot(static_cast<std::int32_t>(b), static_cast<std::int32_t>(c + i0), static_cast<std::int32_t>(r + j0)));
+      }
+    }
+  }
+}
 
 }  // namespace hilbert_explorer
