@@ -24,6 +24,10 @@ double threadCpuMs() {
 
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 
+// An approach or recovery move is followed on while it advanced this much along its path since
+// the previous cycle.
+constexpr double kMinMoveProgressM = 0.01;
+
 // Points every `step_m` along a polyline from arc length s0 to s1.
 std::vector<Point2> samplePath(const std::vector<Point2>& path, double s0, double s1, double step_m) {
   std::vector<Point2> out;
@@ -289,8 +293,11 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
       // The planner has nothing. An approach or recovery move under way is followed to its end
       // (unless blocked): asking again every check period and counting each answer as a new
       // recovery would stop the robot half way to the frontiers it is approaching.
+      // Only while it moves along: one that the safety governor holds (a contact it may not
+      // touch) falls through to the next recovery, which counts towards the stop.
       if (plan_ && follower_ && !follower_->done() && !blocked &&
-          (plan_->mode == PlanMode::kApproach || plan_->mode == PlanMode::kRecovery)) {
+          (plan_->mode == PlanMode::kApproach || plan_->mode == PlanMode::kRecovery) &&
+          follower_->progressM() > last_cycle_progress_m_ + kMinMoveProgressM) {
         st.decision = Decision::kKeep;
         break;
       }
@@ -317,6 +324,7 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
     }
   }
   st.plan_ms = msSince(t0);
+  last_cycle_progress_m_ = follower_ ? follower_->progressM() : 0.0;
   st.cpu_ms = map_cpu_ms + (threadCpuMs() - cpu0);
   replan_now_ = false;
   last_cycle_s_ = time_s;

@@ -106,7 +106,7 @@
 ///   at least `approach_min_gain_m` nearer than the robot is (the next scans see the frontier
 ///   from there; one distance transform, O(view cells)); else recovery moves as above. Up to
 ///   `max_recoveries` of either in a row, each followed by a fresh look; a move under way is
-///   followed to its end (unless blocked), not replaced by a new one at every cycle.
+///   followed on while it advances (unless blocked), not replaced by a new one at every cycle.
 /// - The robot does not move although it is told to (a bumper, a wheel against something no sensor
 ///   saw: in the simulator, a collision): a command of at least `stall_min_speed_mps` forwards or
 ///   backwards held for `stall_timeout_s` while the measured pose moved less than
@@ -313,6 +313,7 @@ class Explorer {
   bool replan_now_ = false;
   ExplorerStop stop_ = ExplorerStop::kNone;
   double last_new_obstacle_stamp_s_ = -1e300;
+  double last_cycle_progress_m_ = 0.0;  ///< how far along its path the plan was at the last cycle
 };
 
 /// "new-local", "new-frontier", "keep", "approach", "recovery", "retry", "finished".
