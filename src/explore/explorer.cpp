@@ -203,7 +203,7 @@ bool Explorer::addScan(const LaserScan& measured) {
   }
   TrainingData td = to_points_(scan);
   addFootprint(td, s);
-  // The same beams, as the cells they reached (the map view's free space needs them).
+  // The same beams, as the cells they reached (the map view's frontiers need them).
   beams_.addScan(scan, config_.map.training.max_range_m,
                  to_points_.config().free_space_from_no_return ? to_points_.noReturnFreeLengthM(scan) : 0.0,
                  config_.footprint_free_radius_m);

@@ -11,7 +11,7 @@ void FrontierConfig::validate() const { requireNonNegative("FrontierConfig::min_
 FrontierSet detectFrontiers(const MapView& view, const FrontierConfig& config) {
   config.validate();
   const GridGeometry& g = view.geometry();
-  const cv::Mat& cls = view.frontierClasses();  // free space needs a beam (map_view.h)
+  const cv::Mat& cls = view.frontierClasses();  // frontiers need beams (map_view.h)
   const auto kFree = static_cast<std::uint8_t>(CellClass::kFree);
   const auto kUnknown = static_cast<std::uint8_t>(CellClass::kUnknown);
   cv::Mat mask = cv::Mat::zeros(g.size_y, g.size_x, CV_8U);

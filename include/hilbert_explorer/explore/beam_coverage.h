@@ -9,9 +9,10 @@
 /// fused map's cell lattice, the cells inside the triangle (sensor, end of beam i, end of beam
 /// i + 1) of two consecutive valid beams of an integrated scan (a beam's end: its hit, or the free
 /// length of a no-return beam; up to two invalid beams between two valid ones are bridged: a
-/// dropout's neighbours saw what lies between), and the robot's footprint disc. The triangles close the gaps between the beams at long range (360 beams are
-/// 0.14 m apart at 8 m), so the covered region has holes only where something shadowed it. The
-/// map view (map_view.h) reads a cell as free only where it is covered.
+/// dropout's neighbours saw what lies between), and the robot's footprint disc. The triangles
+/// close the gaps between the beams at long range (360 beams are 0.14 m apart at 8 m), so the
+/// covered region has holes only where something shadowed it. The map view (map_view.h) finds
+/// frontiers as if a free cell not covered were unknown; motion keeps the map's own classes.
 ///
 /// Block-sparse like the fused map (its block size): memory grows with the seen area.
 /// O(cells of the scan's fan) per scan (OpenCV polygon fills on a window of the scan's extent).

@@ -22,7 +22,7 @@
 /// there): free points on a disc of `footprint_free_radius_m` (0: none). Without them the BHM has
 /// no data within half a free-point spacing of the sensor and the robot would stand in unknown
 /// space. Integrated scans also update the frontier-dynamics memory (map_view.h) and the beam
-/// coverage (beam_coverage.h: the view reads a cell free only where a beam reached it).
+/// coverage (beam_coverage.h: the view's frontiers need a beam to have reached their free side).
 /// The free points' random offsets are keyed on the scan's pose and its stamp on the explorer's
 /// clock (training_data.h; see below).
 ///

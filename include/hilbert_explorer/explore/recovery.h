@@ -60,7 +60,6 @@ class RecoveryPlanner {
   Decision decide(const PlanningContext& context, bool blocked);
   /// A planner's plan was adopted: the run of recoveries in a row ends.
   void plannerSucceeded() { in_a_row_ = 0; }
-  int inARow() const { return in_a_row_; }
 
   /// Straight to the clearest configuration-space cell within `radius_m` of the robot (the
   /// distance field minus a tenth of the distance to it); none when no such cell exists.
