@@ -96,6 +96,8 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["approaches"] = r.approaches;
   j["hit_stops"] = r.hit_stops;
   j["stalls"] = r.stalls;
+  j["back_outs"] = r.back_outs;
+  j["goals_unresolved"] = r.goals_unresolved;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
   j["sim_ms_total"] = r.sim_ms_total;
@@ -158,6 +160,8 @@ nlohmann::json faultsSummary(const MissionResult& r, const MissionConfig& config
                {"approaches", r.approaches},
                {"hit_stops", r.hit_stops},
                {"stalls", r.stalls},
+               {"back_outs", r.back_outs},
+               {"goals_unresolved", r.goals_unresolved},
                {"blacklisted_goals", r.blacklisted_goals},
                {"collisions", r.collisions},
                {"min_clearance_m", r.min_clearance_m}};

@@ -86,7 +86,19 @@ VelocityCommand PurePursuit::command(const Pose2& pose) {
     done_ = true;
     return {};
   }
-  const Point2 target = pointAt(std::min(progress_m_ + config_.lookahead_m, total));
+  return steerTo(pose, config_.lookahead_m);
+}
+
+VelocityCommand PurePursuit::commandWithLookahead(const Pose2& pose, double lookahead_m) const {
+  if (done_ || !(lookahead_m > 0.0)) return {};
+  return steerTo(pose, lookahead_m);
+}
+
+VelocityCommand PurePursuit::steerTo(const Pose2& pose, double lookahead_m) const {
+  const double total = pathLengthM();
+  const Point2& goal = path_.back();
+  const double to_goal = std::hypot(goal.x_m - pose.x_m, goal.y_m - pose.y_m);
+  const Point2 target = pointAt(std::min(progress_m_ + lookahead_m, total));
   const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
   const double dx = target.x_m - pose.x_m, dy = target.y_m - pose.y_m;
   const double lx = c * dx + s * dy, ly = -s * dx + c * dy;

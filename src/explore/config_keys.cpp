@@ -157,6 +157,14 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("explorer.safety_lookahead_s", "", [](MissionConfig& c) -> double& { return c.explorer.safety_lookahead_s; }));
   k.push_back(dbl("explorer.hit_safety_range_m", "raw scan hits this close are checked on the look-ahead arc (0: none)",
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_range_m; }));
+  k.push_back(dbl("explorer.tight_lookahead_m", "stopped at a jamb, rejoin the path this far ahead (0: never)",
+                  [](MissionConfig& c) -> double& { return c.explorer.tight_lookahead_m; }));
+  k.push_back(dbl("explorer.spin_timeout_s", "this long in one spot is a spin: back out the way the robot came (0: never)",
+                  [](MissionConfig& c) -> double& { return c.explorer.spin_timeout_s; }));
+  k.push_back(dbl("explorer.spin_max_motion_m", "less motion than this over the spin timeout is none",
+                  [](MissionConfig& c) -> double& { return c.explorer.spin_max_motion_m; }));
+  k.push_back(dbl("explorer.back_out_m", "a spin backs out this far along the robot's trail",
+                  [](MissionConfig& c) -> double& { return c.explorer.back_out_m; }));
   k.push_back(boolean("explorer.hit_contact_check", "hits next to known walls are checked for contact (the disc, no margin)",
                       [](MissionConfig& c) -> bool& { return c.explorer.hit_contact_check; }));
   k.push_back(dbl("explorer.hit_safety_margin_m", "kept between the robot's disc and a hit",
@@ -184,6 +192,8 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("explorer.blacklist_radius_m", "", [](MissionConfig& c) -> double& { return c.explorer.blacklist_radius_m; }));
   k.push_back(dbl("explorer.min_frontier_size_m", "smaller frontier clusters are ignored",
                   [](MissionConfig& c) -> double& { return c.explorer.frontiers.min_size_m; }));
+  k.push_back(boolean("explorer.frontier_size_counts_wall_band", "the wall band at a frontier's ends counts towards its size (off: see frontiers.h)",
+                      [](MissionConfig& c) -> bool& { return c.explorer.frontiers.count_wall_band; }));
   k.push_back(dbl("explorer.approach_radius_m", "a frontier is reached from this close",
                   [](MissionConfig& c) -> double& { return c.explorer.paths.approach_radius_m; }));
   k.push_back(dbl("explorer.clearance_cost_weight", "paths keep away from walls",

@@ -85,6 +85,14 @@ StallWatch::Config stallConfig(const Explorer::Config& c) {
   o.max_motion_m = c.stall_max_motion_m;
   return o;
 }
+SpinWatch::Config spinConfig(const Explorer::Config& c) {
+  SpinWatch::Config o;
+  o.timeout_s = c.spin_timeout_s;
+  o.max_motion_m = c.spin_max_motion_m;
+  o.back_out_m = c.back_out_m;
+  o.trail_length_m = std::max(o.trail_length_m, c.back_out_m);
+  return o;
+}
 Explorer::Decision decisionFor(PlanMode mode) {
   switch (mode) {
     case PlanMode::kLocal: return Explorer::Decision::kNewLocal;
@@ -136,6 +144,7 @@ void Explorer::Config::validate() const {
   requireNonNegative("Explorer::Config::integrate_min_travel_m", integrate_min_travel_m);
   requireNonNegative("Explorer::Config::integrate_min_turn_rad", integrate_min_turn_rad);
   requireNonNegative("Explorer::Config::footprint_free_radius_m", footprint_free_radius_m);
+  requireNonNegative("Explorer::Config::tight_lookahead_m", tight_lookahead_m);
   requirePositive("Explorer::Config::check_period_s", check_period_s);
   requireField(new_obstacle_min_beams >= 1, "Explorer::Config::new_obstacle_min_beams", ">= 1", new_obstacle_min_beams);
   requireNonNegative("Explorer::Config::new_obstacle_min_interval_s", new_obstacle_min_interval_s);
@@ -145,6 +154,7 @@ void Explorer::Config::validate() const {
   goalConfig(*this).validate();
   recoveryConfig(*this).validate();
   stallConfig(*this).validate();
+  spinConfig(*this).validate();
 }
 
 Explorer::Explorer(const Config& config, std::unique_ptr<Planner> planner)
@@ -159,7 +169,8 @@ Explorer::Explorer(const Config& config, std::unique_ptr<Planner> planner)
       safety_(safetyConfig(config_)),
       goals_(goalConfig(config_)),
       recovery_(recoveryConfig(config_)),
-      stall_watch_(stallConfig(config_)) {}
+      stall_watch_(stallConfig(config_)),
+      spin_watch_(spinConfig(config_)) {}
 
 void Explorer::addFootprint(TrainingData& td, const Pose2& s) const {
   if (config_.footprint_free_radius_m <= 0.0) return;
@@ -191,7 +202,8 @@ bool Explorer::addScan(const LaserScan& measured) {
     replan_now_ = true;
     out_of_turn = true;
   }
-  if (!out_of_turn && !gate_.due(s)) return false;
+  if (!out_of_turn && !scan_now_ && !gate_.due(s)) return false;
+  scan_now_ = false;
   const auto t0 = Clock::now();
   const double cpu0 = threadCpuMs();
   // No-return beams through known walls are left out (the free points' stream key is the stamp
@@ -314,6 +326,7 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
           break;
         case RecoveryPlanner::Action::kRetry:
           st.decision = Decision::kRetry;
+          look_around_until_s_ = time_s + config_.check_period_s;  // turn on the spot until the next cycle
           break;
         case RecoveryPlanner::Action::kStop:
           stop_ = d.stop;
@@ -336,6 +349,10 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   // On the explorer's grids (scan_intake.h).
   const Pose2 pose = ScanIntake::onGrid(measured_pose);
   const double time_s = intake_.onClock(measured_time_s);
+  if (spin_watch_.spinning(pose, time_s) && backOut(pose, time_s)) {
+    ++counters_.back_outs;
+    recovery_.backedOut();
+  }
   const VelocityCommand cmd = steer(pose, time_s);
   if (finished()) {
     stall_watch_.reset();
@@ -352,16 +369,47 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   return {};
 }
 
+bool Explorer::backOut(const Pose2& pose, double time_s) {
+  Plan plan;
+  plan.path = spin_watch_.backOutPath(pose.position());
+  if (plan.path.size() < 2) return false;
+  plan.mode = PlanMode::kRecovery;
+  dropPlan();
+  adopt(std::move(plan), pose, time_s);
+  // Followed to its end without the planner's say (it is what kept the robot here), unless the
+  // governor asks for a replan; at most twice the time it takes at cruise speed, plus a turn.
+  backing_out_until_s_ = time_s + 2.0 * follower_->pathLengthM() / config_.follower.cruise_speed_mps + 2.0;
+  return true;
+}
+
 VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
   bool due = !plan_ || replan_now_ || time_s - last_cycle_s_ >= config_.check_period_s - detail::kTieTimeS;
   if (plan_ && follower_) {
     if (follower_->done()) due = true;
     if (plan_->commit_m > 0.0 && follower_->progressM() >= plan_->commit_m) due = true;
+    if (time_s < backing_out_until_s_ && !follower_->done() && !replan_now_) due = false;
   }
+  // A retry (recovery.h): a fresh look needs fresh scans, and a robot that stands still
+  // integrates none; it turns on the spot until the next cycle.
+  const VelocityCommand look_around{0.0, config_.limits.max_angular_speed_radps};
+  if (!plan_ && !replan_now_ && time_s < look_around_until_s_ - detail::kTieTimeS) return look_around;
   if (due) {
-    if (plan_ && follower_ && follower_->done()) dropPlan();
+    if (plan_ && follower_ && follower_->done()) {
+      // At a frontier goal: the next scan is taken where the robot stands; a goal that scan does
+      // not resolve, chosen again from here, is given up (goal_monitor.h).
+      if (plan_->mode == PlanMode::kFrontier && plan_->goal) {
+        if (goals_.reachedUnresolved(*plan_->goal, pose.position(), counters_.scans_integrated)) {
+          ++counters_.goals_blacklisted;
+          ++counters_.goals_unresolved;
+        } else {
+          scan_now_ = true;
+        }
+      }
+      dropPlan();
+    }
     runCycle(pose, time_s);
-    if (finished() || !plan_) return {};
+    if (finished()) return {};
+    if (!plan_) return time_s < look_around_until_s_ ? look_around : VelocityCommand{};
   }
   // Progress towards a frontier goal; blacklist it after the timeout (goal_monitor.h).
   if (plan_->goal) {
@@ -377,6 +425,17 @@ VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
   if (!view_) return cmd;
   // Look ahead along the command's arc (safety_governor.h).
   SafetyGovernor::Verdict v = safety_.govern(pose, cmd, *view_);
+  if (v.command.v_mps == 0.0 && cmd.v_mps != 0.0 && config_.tight_lookahead_m > 0.0 &&
+      config_.tight_lookahead_m < config_.follower.lookahead_m) {
+    // Stopped: the follower's arc cuts a corner the governor will not let it cut. Rejoin the
+    // path nearer by (its leading stretch is where the planner checked the clearance).
+    const VelocityCommand tight = config_.limits.clamp(follower_->commandWithLookahead(pose, config_.tight_lookahead_m));
+    SafetyGovernor::Verdict t = safety_.govern(pose, tight, *view_);
+    if (t.command.v_mps != 0.0 || tight.v_mps == 0.0) {
+      ++counters_.tight_tracking_steps;
+      v = std::move(t);
+    }
+  }
   if (v.intervened) ++counters_.safety_stops;
   if (v.for_hit) ++counters_.hit_stops;
   if (!v.hits_to_mark.empty()) obstacles_.markHits(v.hits_to_mark, intake_.newestStampS());

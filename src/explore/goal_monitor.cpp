@@ -15,6 +15,7 @@ void GoalMonitor::Config::validate() const {
   requirePositive("Explorer::Config::progress_timeout_s", progress_timeout_s);
   requirePositive("Explorer::Config::progress_min_m", progress_min_m);
   requirePositive("Explorer::Config::blacklist_radius_m", blacklist_radius_m);
+  requirePositive("GoalMonitor::Config::same_spot_m", same_spot_m);
 }
 
 GoalMonitor::GoalMonitor(const Config& config) : config_((config.validate(), config)) { blacklist_.radius_m = config_.blacklist_radius_m; }
@@ -41,11 +42,31 @@ GoalMonitor::Record& GoalMonitor::touch(const Point2& goal, double distance_m, d
 bool GoalMonitor::timedOut(const Point2& goal, double remaining_m, double time_s) {
   const Record& g = touch(goal, remaining_m, time_s);
   if (time_s - g.progress_s <= config_.progress_timeout_s + detail::kTieTimeS) return false;
+  giveUp(goal);
+  return true;
+}
+
+void GoalMonitor::giveUp(const Point2& goal) {
   blacklist_.points.push_back(goal);
   records_.erase(std::remove_if(records_.begin(), records_.end(),
                                 [&](const Record& r) { return distance(r.goal, goal) <= config_.blacklist_radius_m; }),
                  records_.end());
-  return true;
+  arrivals_.clear();
+}
+
+bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans) {
+  if (!arrivals_.empty()) {
+    const Arrival& a = arrivals_.back();
+    if (distance(a.goal, goal) <= config_.blacklist_radius_m && distance(a.robot, robot) <= config_.same_spot_m) {
+      if (scans > a.scans) {
+        giveUp(goal);
+        return true;
+      }
+      return false;  // no fresh scan yet: the first arrival stands
+    }
+  }
+  arrivals_.assign(1, {goal, robot, scans});
+  return false;
 }
 
 }  // namespace hilbert_explorer

@@ -1,5 +1,6 @@
 #include "hilbert_explorer/explore/recovery.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -11,6 +12,20 @@
 namespace hilbert_explorer {
 namespace {
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+
+// Whether the straight move from `from` to `to` crosses only free cells of the view (sampled every
+// half cell): a recovery move leads out of a tight spot, never through the wall beside it into
+// the room behind (the clearest cell within the radius may lie there).
+bool clearLine(const MapView& v, const Point2& from, const Point2& to) {
+  const double res = v.geometry().resolution_m;
+  const double len = distance(from, to);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / (0.5 * res))));
+  for (int i = 1; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    if (v.clearanceM({from.x_m + u * (to.x_m - from.x_m), from.y_m + u * (to.y_m - from.y_m)}) <= 0.0) return false;
+  }
+  return true;
+}
 }  // namespace
 
 const char* toString(ExplorerStop stop) {
@@ -81,7 +96,7 @@ std::optional<Plan> RecoveryPlanner::recoveryPlan(const PlanningContext& context
       const Point2 c = g.cellCentre(x, y);
       if (distance(c, p) > radius_m) continue;
       const double clear = v.distanceField().at<float>(y, x) - 0.1 * distance(c, p);
-      if (clear > best) {
+      if (clear > best && clearLine(v, p, c)) {
         best = clear;
         target = c;
       }

@@ -90,12 +90,12 @@ SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const Velocity
   std::vector<Point2> in_the_way;
   bool contact = false;
   // A robot already within its radius of blocked view cells (a map update moved a wall band onto
-  // it, or it squeezed past something the map does not hold) may still move away from them.
+  // it, or it squeezed past something the map does not hold) may still move, no nearer to them.
   const double clear_now_m = view.clearanceM(pose.position());
   const bool inside = !view.isSafe(pose.position(), config_.robot_radius_m);
   for (const double scale : {1.0, 0.5, 0.25}) {
     const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.lookahead_s);
-    const bool away = inside && view.clearanceM(ahead.position()) > clear_now_m;
+    const bool away = inside && view.clearanceM(ahead.position()) >= clear_now_m;
     if (!away && !view.isSafe(ahead.position(), config_.robot_radius_m)) continue;
     if (contactInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps)) {
       contact = true;

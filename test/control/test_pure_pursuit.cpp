@@ -72,3 +72,38 @@ TEST(PurePursuit, BadInput) {
     EXPECT_NE(std::string(e.what()).find("PurePursuit::Config::lookahead_m"), std::string::npos);
   }
 }
+
+namespace {
+// Drives the L-shaped path (0,0) -> (2,0) -> (2,2) with the given look-ahead for every command
+// (command() keeps the projection; commandWithLookahead steers); returns how close the robot came
+// to the corner, and whether it arrived.
+double cornerPass(double lookahead_m, bool* arrived) {
+  UnicycleRobot robot(nullptr, {0.0, 0.0, 0.0});
+  PurePursuit pp({{0, 0}, {2, 0}, {2, 2}}, PurePursuit::Config());
+  double closest = 1e9;
+  while (!pp.done() && robot.timeS() < 60.0) {
+    const VelocityCommand usual = pp.command(robot.pose());
+    robot.step(pp.done() ? usual : pp.commandWithLookahead(robot.pose(), lookahead_m), kDt);
+    closest = std::min(closest, std::hypot(robot.pose().x_m - 2.0, robot.pose().y_m));
+  }
+  *arrived = pp.done();
+  return closest;
+}
+}  // namespace
+
+TEST(PurePursuit, AShorterLookaheadCutsTheCornerLess) {
+  bool usual_done = false, tight_done = false;
+  const double usual = cornerPass(PurePursuit::Config().lookahead_m, &usual_done);
+  const double tight = cornerPass(0.2, &tight_done);
+  EXPECT_TRUE(usual_done);
+  EXPECT_TRUE(tight_done);
+  EXPECT_LT(tight, 0.5 * usual) << "usual " << usual << " m, tight " << tight << " m from the corner";
+  // The same look-ahead as the follower's own gives its own command.
+  PurePursuit pp({{0, 0}, {2, 0}, {2, 2}}, PurePursuit::Config());
+  const Pose2 at{1.5, 0.1, 0.3};
+  const VelocityCommand a = pp.command(at);
+  const VelocityCommand b = pp.commandWithLookahead(at, PurePursuit::Config().lookahead_m);
+  EXPECT_DOUBLE_EQ(a.v_mps, b.v_mps);
+  EXPECT_DOUBLE_EQ(a.omega_radps, b.omega_radps);
+  EXPECT_DOUBLE_EQ(pp.commandWithLookahead(at, 0.0).v_mps, 0.0);  // no look-ahead, no command
+}

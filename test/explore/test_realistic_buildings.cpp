@@ -6,11 +6,25 @@
 //   no frontier led there: 93 % then "no_frontiers" (BeamCoverage, map_view.h);
 // - aisles (a shop): nearest frontier approached the unseen aisle along the outer wall and gave up
 //   half way after ten approach moves, 90 % (an approach under way is now followed to its end);
+//   explore-lite is not in the test yet: it never looks into the aisle under the shelves along its
+//   axis, and from the side the wall band of the shelf's end and of the outer wall leaves 0.4 m of
+//   the 0.8 m mouth's frontier, under the 0.5 m least cluster: 82 % then "no_frontiers". Counting
+//   the band at a cluster's ends (explorer.frontier_size_counts_wall_band) explores it to 95 %,
+//   but costs the dungeon maps' frontier planners 2-6 % more path, so it is off (frontiers.h);
 // - house (0.05 m walls, a 0.85 m corridor seen end-on, 0.8 m side doors) and wall_end (a wall
 //   ending at unmapped space, its corner seen edge-on): explored before the fixes too; they guard
 //   the corridor, the doors and the edge-on wall end against the coverage rule (a wall end seen
 //   edge-on must give no frontier that cannot be resolved). Past 95 %, without the contact check
 //   of safety_governor.h, nearest frontier clipped a door jamb of the house (58 s).
+// With 0.03 m range noise and 5 % dropout (RealisticBuildingWithNoise, the house, seeds 1-3):
+// - explore-lite, seed 1, turned in front of a side door for good: pure pursuit cut the corner
+//   into the jamb, whose noisy hits stopped it at every scan, 89.9 % "stuck" (the tight look-ahead
+//   of explorer.h);
+// - explore-lite, seed 2, turned on the spot in the corridor for a minute, towards a recovery
+//   target behind the wall in the next room, 89.8 % "no_frontiers" (recovery.h: a straight line
+//   through free cells; spin_watch.h: back out the way it came);
+// - nearest frontier, seed 3, used up its ten retries in half a second standing still (no new
+//   scan, the same view each time), 42.9 % "no_frontiers" after 9 s (a retry turns on the spot).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -48,9 +62,6 @@ TEST_P(RealisticBuilding, ExploresTo95PercentWithoutTouchingAWall) {
   EXPECT_EQ(r.blocked_steps, 0u) << map << " / " << planner;
 }
 
-// Not yet: explore-lite on the aisles map stops at 82 % ("no_frontiers"): it never looks into the
-// outer aisle's mouth along its axis, and from the side the wall band of the shelf's end and of
-// the outer wall closes the mouth's unseen middle to the frontiers (docs/benchmarks.md).
 INSTANTIATE_TEST_SUITE_P(Maps, RealisticBuilding,
                          ::testing::Combine(::testing::Values("pillars", "house", "wall_end"),
                                             ::testing::Values("pareto-mcts", "nearest-frontier", "explore-lite")),
@@ -59,10 +70,64 @@ INSTANTIATE_TEST_SUITE_P(Maps, RealisticBuilding,
                            for (char& ch : name) ch = ch == '-' ? '_' : ch;
                            return name;
                          });
+
+// The house with laser noise (file comment). Under the sanitizers seed 1 only.
 INSTANTIATE_TEST_SUITE_P(Aisles, RealisticBuilding,
                          ::testing::Combine(::testing::Values("aisles"), ::testing::Values("pareto-mcts", "nearest-frontier")),
                          [](const ::testing::TestParamInfo<RealisticBuilding::ParamType>& p) {
                            std::string name = std::get<0>(p.param) + "_" + std::get<1>(p.param);
+                           for (char& ch : name) ch = ch == '-' ? '_' : ch;
+                           return name;
+                         });
+
+// explore-lite on the aisles map with the band counted (the option's own guard: it must stay able
+// to explore the aisle).
+TEST(RealisticBuildingOptions, CountingTheWallBandOpensTheAislesMouthToExploreLite) {
+  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMapYaml(std::string(HE_PROJECT_DATA_DIR) + "/maps/aisles.yaml"));
+  he::MissionConfig c;
+  c.planner = "explore-lite";
+  c.coverage_target = kCoverageGoal;
+  c.max_time_s = kMaxTimeS;
+  c.explorer.frontiers.count_wall_band = true;
+  const he::MissionResult r = he::Mission(world, c).run();
+  EXPECT_GE(r.final_coverage, kCoverageGoal) << r.stop_reason;
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_EQ(r.blocked_steps, 0u);
+}
+
+class RealisticBuildingWithNoise : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+constexpr double kNoiseStddevM = 0.03;
+constexpr double kDropout = 0.05;
+
+TEST_P(RealisticBuildingWithNoise, TheHouseTo95PercentWithoutTouchingAWall) {
+  const auto& [planner, seed] = GetParam();
+#ifdef HE_UNDER_SANITIZER
+  if (seed != 1) GTEST_SKIP() << "seed 1 only under the sanitizers";
+#endif
+  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMapYaml(std::string(HE_PROJECT_DATA_DIR) + "/maps/house.yaml"));
+  he::MissionConfig c;
+  c.planner = planner;
+  c.seed = static_cast<std::uint64_t>(seed);
+  c.coverage_target = kCoverageGoal;
+  c.max_time_s = kMaxTimeS;
+  c.sim.scanner.range_noise_stddev_m = kNoiseStddevM;
+  c.sim.scanner.dropout_probability = kDropout;
+  c.planners.mcts.max_plan_s = 0.0;
+#ifdef HE_UNDER_SANITIZER
+  c.planners.mcts.mcts.max_iterations = 200;
+#endif
+  const he::MissionResult r = he::Mission(world, c).run();
+  EXPECT_GE(r.final_coverage, kCoverageGoal) << planner << " seed " << seed << ": " << r.stop_reason << ", unseen "
+                                             << r.unseen_explorable_m2 << " m^2";
+  EXPECT_EQ(r.collisions, 0u) << planner << " seed " << seed;
+  EXPECT_EQ(r.blocked_steps, 0u) << planner << " seed " << seed;
+}
+
+INSTANTIATE_TEST_SUITE_P(House, RealisticBuildingWithNoise,
+                         ::testing::Combine(::testing::Values("pareto-mcts", "nearest-frontier", "explore-lite"), ::testing::Values(1, 2, 3)),
+                         [](const ::testing::TestParamInfo<RealisticBuildingWithNoise::ParamType>& p) {
+                           std::string name = std::get<0>(p.param) + "_seed" + std::to_string(std::get<1>(p.param));
                            for (char& ch : name) ch = ch == '-' ? '_' : ch;
                            return name;
                          });

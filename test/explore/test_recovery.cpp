@@ -8,6 +8,7 @@
 #include "hilbert_explorer/explore/frontiers.h"
 #include "hilbert_explorer/explore/map_view.h"
 #include "hilbert_explorer/explore/recovery.h"
+#include "hilbert_explorer/geometry/grid_mask.h"
 
 namespace he = hilbert_explorer;
 
@@ -55,6 +56,47 @@ TEST_F(Room, NothingLeftToExploreStopsAtOnce) {
   EXPECT_EQ(d.action, he::RecoveryPlanner::Action::kStop);
   EXPECT_EQ(d.stop, he::ExplorerStop::kNoFrontiers);
   EXPECT_STREQ(he::toString(d.stop), "no_frontiers");
+}
+
+// A corridor 1 m wide (x 3.4-4.4) beside a large room (x 4.5-8.5) behind a 0.1 m wall: from
+// within the corridor wall's margin, the clearest cell within 1 m lies in the room, through the
+// wall. The recovery move stays on this side (recovery.h).
+TEST(RecoveryPlan, NeverLeadsThroughTheWallBesideTheRobot) {
+  const auto world = he::explore_test::paintWorld(9.0, 6.0, {{3.4, 1.0, 4.4, 5.0}, {4.5, 1.0, 8.5, 5.0}});
+  const he::RealTimeHilbertMap map = he::explore_test::scannedMap(*world, {{4.0, 3.0, 0.0}, {4.0, 2.0, 0.0}, {6.5, 3.0, 0.0}});
+  const he::MapView view{map.map(), nullptr, he::MapViewConfig()};
+  const he::Pose2 robot{4.15, 3.0, 0.0};
+  ASSERT_FALSE(view.isSafe(robot.position()));  // within the margin of the wall at x 4.4
+  // The scene's point: by clearance alone (recovery.h's score) the best cell is behind the wall.
+  const he::GridGeometry& g = view.geometry();
+  const cv::Mat cspace = he::fitMask(view.blockedMask(), view.config().safetyRadiusM());
+  double best = -1.0;
+  he::Point2 best_cell;
+  for (int y = 0; y < g.size_y; ++y) {
+    for (int x = 0; x < g.size_x; ++x) {
+      const he::Point2 c = g.cellCentre(x, y);
+      const double d = std::hypot(c.x_m - robot.x_m, c.y_m - robot.y_m);
+      if (d > 1.0 || !cspace.at<std::uint8_t>(y, x)) continue;
+      const double score = view.distanceField().at<float>(y, x) - 0.1 * d;
+      if (score > best) {
+        best = score;
+        best_cell = c;
+      }
+    }
+  }
+  ASSERT_GT(best_cell.x_m, 4.5) << "the scene no longer puts the clearest cell behind the wall";
+  he::FrontierSet none;
+  he::GoalBlacklist blacklist;
+  const he::PlanningContext ctx(view, none, robot, 0.0, he::PathSearchConfig(), blacklist, nullptr, 0.0, false);
+  const auto plan = he::RecoveryPlanner::recoveryPlan(ctx, 1.0);
+  ASSERT_TRUE(plan.has_value());
+  const he::Point2 target = plan->path.back();
+  EXPECT_LT(target.x_m, 4.4) << "the target (" << target.x_m << ", " << target.y_m << ") lies behind the wall";
+  // The straight move crosses free cells only.
+  for (double u = 0.0; u <= 1.0; u += 0.01) {
+    const he::Point2 q{robot.x_m + u * (target.x_m - robot.x_m), robot.y_m + u * (target.y_m - robot.y_m)};
+    EXPECT_GT(view.clearanceM(q), 0.0) << "at u = " << u;
+  }
 }
 
 // A frontier no path reaches: the unknown corridor beyond a 0.3 m gap in the east wall (too

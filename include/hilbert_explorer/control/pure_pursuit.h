@@ -39,6 +39,11 @@ class PurePursuit {
 
   /// The command for the robot at `pose`; zero once done().
   VelocityCommand command(const Pose2& pose);
+  /// The command towards the point `lookahead_m` along the path from the projection of the last
+  /// command() call (the projection is not updated): a shorter look-ahead keeps the robot nearer
+  /// its path, e.g. where the usual one would cut a corner into a door jamb. Zero once done() or
+  /// for a non-positive look-ahead.
+  VelocityCommand commandWithLookahead(const Pose2& pose, double lookahead_m) const;
   bool done() const { return done_; }
   /// Arc length of the path, and how far along it the robot's projection is.
   double pathLengthM() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
@@ -47,6 +52,7 @@ class PurePursuit {
 
  private:
   Point2 pointAt(double s_m) const;
+  VelocityCommand steerTo(const Pose2& pose, double lookahead_m) const;
 
   std::vector<Point2> path_;
   std::vector<double> cumulative_;  // arc length at each waypoint

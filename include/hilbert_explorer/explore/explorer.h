@@ -10,7 +10,7 @@
 /// mapped, the no-return filter), ObstacleMemory (obstacle_memory.h: the marks of what the map does
 /// not hold yet), SafetyGovernor (safety_governor.h: the look-ahead on every command), GoalMonitor
 /// (goal_monitor.h: progress and the blacklist), RecoveryPlanner (recovery.h: approach and recovery
-/// moves, when to stop) and StallWatch (stall_watch.h). This class schedules them, runs the planning
+/// moves, when to stop), StallWatch (stall_watch.h) and SpinWatch (spin_watch.h). This class schedules them, runs the planning
 /// cycles and counts what they did (Counters).
 ///
 /// ## Per scan: addScan(scan)
@@ -79,7 +79,11 @@
 /// so becomes an obstacle mark for `hit_mark_memory_s` (not renewed), so the next cycle plans
 /// round it. The other raw hits, next to walls the view holds, are checked for contact only (the
 /// disc itself, `hit_contact_check`): the map rounds a door jamb's end and the disc would clip it.
-/// O(hits x 5 arc samples) per step.
+/// When the look-ahead stops a forward command, the follower's command towards the path point
+/// `tight_lookahead_m` ahead is tried instead: pure pursuit's usual look-ahead cuts the corner
+/// into a door approached from the side (the jamb's hits then stop it there for good, with noise
+/// at every scan), a shorter one rejoins the path first, which the planner checked for clearance.
+/// Counted in Counters::tight_tracking_steps. O(hits x 5 arc samples) per step.
 ///
 /// ## Never stuck
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
@@ -114,6 +118,14 @@
 ///   becomes an obstacle mark (like a new obstacle's, expiring after `new_obstacle_memory_s`
 ///   without a hit), the robot stops and the next step replans, so it turns away instead of
 ///   pushing on until the goal's progress timeout. Counted in stalls(). O(1) per step.
+/// - The robot stays in one spot: less than `spin_max_motion_m` of motion for `spin_timeout_s`,
+///   turning on the spot while its plans keep changing or held by the look-ahead in a gap it
+///   cannot leave (spin_watch.h; the stall watch does not see it: nothing drives it forwards). It
+///   backs out the way it came: the trail of positions it drove through, followed back for
+///   `back_out_m` without the planner's say (it is what kept the robot there), unless the
+///   look-ahead asks for a replan. Counted in Counters::back_outs.
+/// - A retry (no move to make) turns the robot on the spot until the next cycle: standing still,
+///   it would integrate no scan and the next cycle would see the same view.
 /// - The planner reports nothing reachable left (and those retries are used up): the explorer
 ///   stops ("no_frontiers").
 ///
@@ -138,6 +150,7 @@
 #include "hilbert_explorer/explore/recovery.h"
 #include "hilbert_explorer/explore/safety_governor.h"
 #include "hilbert_explorer/explore/scan_intake.h"
+#include "hilbert_explorer/explore/spin_watch.h"
 #include "hilbert_explorer/explore/stall_watch.h"
 #include "hilbert_explorer/mapping/realtime_hilbert_map.h"
 #include "hilbert_explorer/types.h"
@@ -162,6 +175,10 @@ class Explorer {
     double hit_safety_range_m = 1.0;        ///< >= 0: scan hits this close to the sensor are checked (0: none)
     double hit_safety_margin_m = 0.03;      ///< >= 0: kept between the robot's disc and a hit
     bool hit_contact_check = true;          ///< hits next to known walls are checked for contact (safety_governor.h)
+    /// >= 0: when the safety governor stops the follower's command, the command towards the path
+    /// point this far ahead is tried instead (the usual look-ahead cuts the corner into a narrow
+    /// door's jamb; a shorter one rejoins the path first). 0: never.
+    double tight_lookahead_m = 0.2;
     double hit_mark_memory_s = 3.0;         ///< >= 0: how long a hit that stopped the robot stays marked
     double progress_timeout_s = 30.0;       ///< > 0
     double progress_min_m = 0.25;           ///< > 0: getting this much closer to the goal is progress
@@ -171,6 +188,9 @@ class Explorer {
     double stall_timeout_s = 1.0;           ///< >= 0: a command held this long without motion is a stall (0: never)
     double stall_min_speed_mps = 0.05;      ///< > 0: commands slower than this are not watched
     double stall_max_motion_m = 0.02;       ///< > 0: less motion than this over the timeout is none
+    double spin_timeout_s = 10.0;           ///< >= 0: this long in one spot is a spin (spin_watch.h; 0: never)
+    double spin_max_motion_m = 0.15;        ///< > 0: less motion than this over the spin timeout is none
+    double back_out_m = 1.0;                ///< > 0: a spin backs out this far the way the robot came
     /// An approach move (file comment, "Never stuck") must bring the robot at least this much
     /// nearer to the unreachable frontiers, m; > 0.
     double approach_min_gain_m = 0.3;
@@ -232,6 +252,9 @@ class Explorer {
     std::size_t obstacle_marks_made = 0;  ///< new-obstacle and contact marks made (renewals not counted)
     std::size_t no_return_beams_dropped = 0;  ///< no-return beams not used: they crossed a known wall
     std::size_t goals_blacklisted = 0;   ///< goals given up after the progress timeout
+    std::size_t goals_unresolved = 0;    ///< of those, goals reached but not resolved (goal_monitor.h)
+    std::size_t back_outs = 0;           ///< spins backed out of (spin_watch.h)
+    std::size_t tight_tracking_steps = 0;  ///< steps driven with the tight look-ahead (Config::tight_lookahead_m)
   };
 
   /// What the explorer saw of the scans it received (scan_intake.h).
@@ -286,6 +309,8 @@ class Explorer {
   VelocityCommand steer(const Pose2& pose, double time_s);
   /// The plan and its follower are dropped.
   void dropPlan();
+  /// A spin (spin_watch.h): the way the robot came becomes the plan; false without a trail.
+  bool backOut(const Pose2& pose, double time_s);
 
   Config config_;
   std::unique_ptr<Planner> planner_;
@@ -300,6 +325,9 @@ class Explorer {
   GoalMonitor goals_;
   RecoveryPlanner recovery_;
   StallWatch stall_watch_;
+  SpinWatch spin_watch_;
+  double backing_out_until_s_ = -1e300;  ///< a back-out move is followed without cycles until then
+  double look_around_until_s_ = -1e300;  ///< after a retry, the robot turns on the spot until then
   Counters counters_;
   std::unique_ptr<MapView> view_;
   std::optional<FrontierSet> frontiers_;
@@ -311,6 +339,7 @@ class Explorer {
   std::size_t scans_since_cycle_ = 0;
   double last_cycle_s_ = -1e300;
   bool replan_now_ = false;
+  bool scan_now_ = false;  ///< integrate the next scan whatever the travel rule says (an arrival)
   ExplorerStop stop_ = ExplorerStop::kNone;
   double last_new_obstacle_stamp_s_ = -1e300;
   double last_cycle_progress_m_ = 0.0;  ///< how far along its path the plan was at the last cycle

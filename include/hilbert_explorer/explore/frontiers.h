@@ -3,7 +3,13 @@
 /// Frontiers of a MapView (Yamauchi 1997): known-free cells with an unknown 4-neighbour, grouped
 /// into 8-connected clusters; clusters shorter than `min_size_m` (cells x resolution, as
 /// explore_lite measures them) are dropped as noise. Uncertain cells (the band along walls, see
-/// map_view.h) are neither free nor unknown, so walls never make frontiers.
+/// map_view.h) are neither free nor unknown, so walls never make frontiers. The band also eats
+/// `wall_band_m` of an opening's frontier at each wall it meets (a 0.8 m door seen from a room
+/// leaves 0.4 m): for the size test only, a cluster counts the uncertain cells next to unknown
+/// space within the band's width of its cells when they lie at two ends at least (two separate
+/// groups: an opening's sides; one group is a wall beside a speck) (`count_wall_band`); its cells
+/// and size stay its own; off by default (FrontierConfig). O(cells within the band's width of a
+/// small cluster) per small cluster.
 ///
 /// O(cells of the view).
 
@@ -19,6 +25,10 @@ namespace hilbert_explorer {
 
 struct FrontierConfig {
   double min_size_m = 0.5;  ///< drop clusters shorter than this (cells x resolution), >= 0
+  /// The size test counts the wall band at a cluster's ends (file comment). Off by default: on the
+  /// 30 dungeon maps the extra small openings cost nearest frontier 2.6 % and explore-lite 2.2 %
+  /// more median path with laser noise, greedy-info 5.6 % noise-free (docs/benchmarks.md).
+  bool count_wall_band = false;
   void validate() const;
 };
 

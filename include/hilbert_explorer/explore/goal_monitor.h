@@ -10,6 +10,13 @@
 /// had while it was current at some time within the last `progress_timeout_s`, so a robot that
 /// swings between two goals (each choice undoing the other) blacklists them in turn instead of
 /// driving for ever. O(goals in the record) per call.
+///
+/// A goal reached but not resolved: the robot's path to it ended, a scan was integrated where it
+/// stands (the explorer takes the next one whatever the travel rule says), and the planner sends
+/// it to the same goal again from within `same_spot_m` of where it arrived. Its scans do not
+/// resolve that frontier from here, and waiting would only repeat the same plan at every control
+/// step until the progress timeout (on the depot with noise, 9 of 10 planning cycles were such
+/// repeats): the goal is blacklisted at once.
 #include <vector>
 
 #include "hilbert_explorer/explore/planner.h"
@@ -23,6 +30,7 @@ class GoalMonitor {
     double progress_timeout_s = 30.0;  ///< > 0
     double progress_min_m = 0.25;      ///< > 0: this much less path to go is progress
     double blacklist_radius_m = 0.75;  ///< > 0: goals this close are the same goal
+    double same_spot_m = 0.2;          ///< > 0: arrivals this close are from the same spot
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
@@ -35,6 +43,13 @@ class GoalMonitor {
   /// progress; true once it has made none for the timeout, and then the goal is blacklisted and its
   /// record (and those within blacklist_radius_m of it) dropped.
   bool timedOut(const Point2& goal, double remaining_m, double time_s);
+  /// The robot's path to `goal` ended with the robot at `robot`, after `scans` integrated scans
+  /// (file comment): true when that goal was reached before from within same_spot_m of here with
+  /// fewer scans integrated; the goal is then blacklisted (and its records dropped). Else the
+  /// arrival is recorded and false returned.
+  bool reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans);
+  /// Blacklists `goal` and drops its records (and those within blacklist_radius_m of it).
+  void giveUp(const Point2& goal);
   const GoalBlacklist& blacklist() const { return blacklist_; }
   const Config& config() const { return config_; }
 
@@ -51,6 +66,11 @@ class GoalMonitor {
   Config config_;
   GoalBlacklist blacklist_;
   std::vector<Record> records_;
+  struct Arrival {
+    Point2 goal, robot;
+    std::size_t scans = 0;
+  };
+  std::vector<Arrival> arrivals_;  ///< the last one only (empty before the first)
 };
 
 }  // namespace hilbert_explorer

@@ -11,8 +11,10 @@
 ///   there; one distance transform, O(view cells)).
 /// - Else, or when the robot is outside the configuration space (within the margin of a wall after
 ///   a map update) or its path was blocked: a **recovery** move straight to the clearest
-///   configuration-space cell within `recovery_radius_m`, else a **retry** (a fresh look at the
-///   next cycle).
+///   configuration-space cell within `recovery_radius_m` that the straight move reaches through
+///   free cells only (never through a wall into the room behind it), else a **retry**: the
+///   robot turns on the spot until the next cycle, for a fresh look (the scans integrate on
+///   turning; standing still, the next cycle would see the same view).
 /// - Up to `max_recoveries` of these in a row (a planner's plan resets the count); then the
 ///   explorer stops: "stuck" when the robot has no start cell or its path was blocked, else
 ///   "no_frontiers". Without frontiers, a robot with a start cell stops at once ("no_frontiers").
@@ -59,10 +61,20 @@ class RecoveryPlanner {
   /// replan was forced). Counts the move in the run of recoveries in a row.
   Decision decide(const PlanningContext& context, bool blocked);
   /// A planner's plan was adopted: the run of recoveries in a row ends.
-  void plannerSucceeded() { in_a_row_ = 0; }
+  void plannerSucceeded() {
+    in_a_row_ = 0;
+    back_outs_ = 0;
+  }
+  /// The robot backed out of a spin (spin_watch.h): it stands elsewhere, and the run of
+  /// recoveries starts afresh, for `kMaxBackOutRuns` back-outs without a planner's plan.
+  void backedOut() {
+    if (++back_outs_ <= kMaxBackOutRuns) in_a_row_ = 0;
+  }
+  static constexpr int kMaxBackOutRuns = 3;
 
   /// Straight to the clearest configuration-space cell within `radius_m` of the robot (the
-  /// distance field minus a tenth of the distance to it); none when no such cell exists.
+  /// distance field minus a tenth of the distance to it) that the straight line reaches clear
+  /// (file comment); none when no such cell exists.
   /// O((radius / resolution)^2) plus one dilation of the view.
   static std::optional<Plan> recoveryPlan(const PlanningContext& context, double radius_m);
   /// The path to the reachable cell nearest to a frontier cell that is not blacklisted, when it is
@@ -72,6 +84,7 @@ class RecoveryPlanner {
  private:
   Config config_;
   int in_a_row_ = 0;
+  int back_outs_ = 0;  ///< since the last planner's plan
 };
 
 }  // namespace hilbert_explorer

@@ -6,8 +6,10 @@
 /// - **The view**: if the robot's disc (without the planning margin) would leave known-free space,
 ///   the same turn is tried at half and a quarter of the speed, then turning on the spot (always
 ///   safe for a disc); a straight command that is unsafe even slowly stops the robot, to replan. A
-///   robot whose disc already overlaps blocked view cells may take an arc that ends farther from
-///   them (else it could only turn).
+///   robot whose disc already overlaps blocked view cells may take an arc that ends no nearer to
+///   them (else it could only turn: with laser noise the smooth map narrows a 0.85 m corridor
+///   below the disc, and a robot in it could go neither on nor back); the raw hits' checks below
+///   still guard the walls themselves.
 /// - **Raw hits**: the map smooths away what is smaller than its kernel (a chair leg, a
 ///   single-cell speck of a floor plan), and the view would drive the robot into it. So the raw
 ///   laser hits of the last two scans within `hit_range_m` of the sensor that lie in the open (a
