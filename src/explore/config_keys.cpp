@@ -165,8 +165,10 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.explorer.spin_max_motion_m; }));
   k.push_back(dbl("explorer.back_out_m", "a spin backs out this far along the robot's trail",
                   [](MissionConfig& c) -> double& { return c.explorer.back_out_m; }));
-  k.push_back(boolean("explorer.hit_contact_check", "hits next to known walls are checked for contact (the disc, no margin)",
+  k.push_back(boolean("explorer.hit_contact_check", "hits next to known walls are checked for contact (the disc and hit_contact_margin_m)",
                       [](MissionConfig& c) -> bool& { return c.explorer.hit_contact_check; }));
+  k.push_back(dbl("explorer.hit_contact_margin_m", "the contact check's margin (a hit lies on a wall cell's face)",
+                  [](MissionConfig& c) -> double& { return c.explorer.hit_contact_margin_m; }));
   k.push_back(dbl("explorer.hit_safety_margin_m", "kept between the robot's disc and a hit",
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_margin_m; }));
   k.push_back(dbl("explorer.hit_mark_memory_s", "a hit that stopped the robot stays an obstacle this long",

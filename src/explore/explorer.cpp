@@ -62,6 +62,7 @@ SafetyGovernor::Config safetyConfig(const Explorer::Config& c) {
   o.hit_margin_m = c.hit_safety_margin_m;
   o.max_angular_speed_radps = c.limits.max_angular_speed_radps;
   o.contact_check = c.hit_contact_check;
+  o.contact_margin_m = c.hit_contact_margin_m;
   return o;
 }
 GoalMonitor::Config goalConfig(const Explorer::Config& c) {
@@ -329,6 +330,15 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
           look_around_until_s_ = time_s + config_.check_period_s;  // turn on the spot until the next cycle
           break;
         case RecoveryPlanner::Action::kStop:
+          // Stuck: before giving up, back out the way the robot came (the trail is free: the
+          // robot drove it), and look again from there (at most RecoveryPlanner::kMaxBackOutRuns
+          // times without a planner's plan).
+          if (d.stop == ExplorerStop::kStuck && recovery_.backOutsLeft() && backOut(pose, time_s)) {
+            ++counters_.back_outs;
+            recovery_.backedOut();
+            st.decision = Decision::kRecovery;
+            break;
+          }
           stop_ = d.stop;
           st.decision = Decision::kFinished;
           break;

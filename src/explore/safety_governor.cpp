@@ -21,6 +21,7 @@ void SafetyGovernor::Config::validate() const {
   requireNonNegative("Explorer::Config::safety_lookahead_s", lookahead_s);
   requireNonNegative("Explorer::Config::hit_safety_range_m", hit_range_m);
   requireNonNegative("Explorer::Config::hit_safety_margin_m", hit_margin_m);
+  requireNonNegative("Explorer::Config::hit_contact_margin_m", contact_margin_m);
   requireNonNegative("SafetyGovernor::Config::max_angular_speed_radps", max_angular_speed_radps);
 }
 
@@ -78,7 +79,7 @@ std::vector<Point2> SafetyGovernor::hitsInTheWay(const Pose2& pose, double v_mps
 
 bool SafetyGovernor::contactInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
   const std::vector<Point2>* const lists[2] = {&contacts_, &previous_contacts_};
-  return !inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m, true).empty();
+  return !inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m + config_.contact_margin_m, true).empty();
 }
 
 SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const {

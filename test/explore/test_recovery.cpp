@@ -50,6 +50,26 @@ TEST_F(Room, RecoveriesInARowAreBoundedThenTheExplorerIsStuck) {
   EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kRecovery);
 }
 
+TEST_F(Room, ABackOutStartsAFreshRunOfRecoveriesThreeTimes) {
+  he::RecoveryPlanner::Config c;
+  c.max_recoveries = 2;
+  he::RecoveryPlanner rp(c);
+  const he::PlanningContext ctx = at({4.5, 4.65, 0.0}, none);
+  for (int run = 0; run < he::RecoveryPlanner::kMaxBackOutRuns; ++run) {
+    for (int k = 0; k < 2; ++k) EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kRecovery) << run;
+    EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kStop) << run;
+    ASSERT_TRUE(rp.backOutsLeft()) << run;
+    rp.backedOut();
+  }
+  EXPECT_FALSE(rp.backOutsLeft());
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kRecovery);
+  EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kStop);
+  rp.backedOut();  // no fresh run now
+  EXPECT_EQ(rp.decide(ctx, true).action, he::RecoveryPlanner::Action::kStop);
+  rp.plannerSucceeded();  // a planner's plan gives the back-outs back
+  EXPECT_TRUE(rp.backOutsLeft());
+}
+
 TEST_F(Room, NothingLeftToExploreStopsAtOnce) {
   he::RecoveryPlanner rp{he::RecoveryPlanner::Config()};
   const he::RecoveryPlanner::Decision d = rp.decide(at({4.5, 3.0, 0.0}, none), false);

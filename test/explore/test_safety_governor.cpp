@@ -106,6 +106,22 @@ TEST_F(Room, HitsNextToKnownWallsAreCheckedForContactOnly) {
   EXPECT_FALSE(off.contactInTheWay({4.8, 3.0, 0.0}, 1.0, 0.0));
 }
 
+// A hit lies on a wall cell's face: the contact check keeps contact_margin_m (1 cm) from it, so
+// the disc does not come to touch it (with no margin an arc that ends 5 mm short passed).
+TEST_F(Room, TheContactCheckKeepsItsMargin) {
+  const he::MapView marked(map.map(), nullptr, he::MapViewConfig(), 1.0, {{5.25, 3.0}});
+  const he::Pose2 pose{4.8, 3.0, 0.0};
+  const he::LaserScan scan = speck(pose, 0.35);  // the hit at (5.15, 3.0)
+  const double v_mps = (5.15 - 0.205 - 4.8) / config.lookahead_s;  // the arc ends 0.205 m from it
+  he::SafetyGovernor with_margin(config);
+  with_margin.takeHits(scan, &marked);
+  EXPECT_TRUE(with_margin.contactInTheWay(pose, v_mps, 0.0));
+  config.contact_margin_m = 0.0;
+  he::SafetyGovernor none(config);
+  none.takeHits(scan, &marked);
+  EXPECT_FALSE(none.contactInTheWay(pose, v_mps, 0.0));
+}
+
 TEST_F(Room, HitsOnWallsTheViewKnowsAreLeftToTheView) {
   EXPECT_FALSE(he::inTheOpen(&view, {4.5, 4.95}));  // the north wall's band
   EXPECT_TRUE(he::inTheOpen(&view, {4.5, 3.0}));

@@ -78,7 +78,7 @@
 /// speck of a floor plan), and the view would drive the robot into it. A hit that stops the robot
 /// so becomes an obstacle mark for `hit_mark_memory_s` (not renewed), so the next cycle plans
 /// round it. The other raw hits, next to walls the view holds, are checked for contact only (the
-/// disc itself, `hit_contact_check`): the map rounds a door jamb's end and the disc would clip it.
+/// disc and `hit_contact_margin_m`, 1 cm, `hit_contact_check`): the map rounds a door jamb's end and the disc would clip it.
 /// When the look-ahead stops a forward command, the follower's command towards the path point
 /// `tight_lookahead_m` ahead is tried instead: pure pursuit's usual look-ahead cuts the corner
 /// into a door approached from the side (the jamb's hits then stop it there for good, with noise
@@ -123,7 +123,9 @@
 ///   cannot leave (spin_watch.h; the stall watch does not see it: nothing drives it forwards). It
 ///   backs out the way it came: the trail of positions it drove through, followed back for
 ///   `back_out_m` without the planner's say (it is what kept the robot there), unless the
-///   look-ahead asks for a replan. Counted in Counters::back_outs.
+///   look-ahead asks for a replan. Counted in Counters::back_outs. A robot about to stop
+///   "stuck" backs out so too before it gives up, and a back-out starts a fresh run of recoveries
+///   (RecoveryPlanner::kMaxBackOutRuns times without a planner's plan).
 /// - A retry (no move to make) turns the robot on the spot until the next cycle: standing still,
 ///   it would integrate no scan and the next cycle would see the same view.
 /// - The planner reports nothing reachable left (and those retries are used up): the explorer
@@ -175,6 +177,7 @@ class Explorer {
     double hit_safety_range_m = 1.0;        ///< >= 0: scan hits this close to the sensor are checked (0: none)
     double hit_safety_margin_m = 0.03;      ///< >= 0: kept between the robot's disc and a hit
     bool hit_contact_check = true;          ///< hits next to known walls are checked for contact (safety_governor.h)
+    double hit_contact_margin_m = 0.01;     ///< >= 0: the contact check's margin (safety_governor.h)
     /// >= 0: when the safety governor stops the follower's command, the command towards the path
     /// point this far ahead is tried instead (the usual look-ahead cuts the corner into a narrow
     /// door's jamb; a shorter one rejoins the path first). 0: never.

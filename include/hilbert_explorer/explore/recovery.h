@@ -71,6 +71,8 @@ class RecoveryPlanner {
     if (++back_outs_ <= kMaxBackOutRuns) in_a_row_ = 0;
   }
   static constexpr int kMaxBackOutRuns = 3;
+  /// Whether a back-out would still start a fresh run of recoveries.
+  bool backOutsLeft() const { return back_outs_ < kMaxBackOutRuns; }
 
   /// Straight to the clearest configuration-space cell within `radius_m` of the robot (the
   /// distance field minus a tenth of the distance to it) that the straight line reaches clear

@@ -19,7 +19,7 @@
 ///   whatever the view says. The hits that stopped the robot are handed back to be marked
 ///   (obstacle_memory.h), so the next cycle plans round them.
 /// - **Contacts** (`contact_check`): the other raw hits within `hit_range_m`, next to walls the view
-///   holds, are checked for contact only: an arc that brings the disc itself (no margin) onto one,
+///   holds, are checked for contact only: an arc that brings the disc (with `contact_margin_m`, 1 cm) onto one,
 ///   nearer than it is now, is unsafe. The smooth map rounds a thin wall's end (a door jamb, a wall
 ///   that ends where the map turns to unmapped space) and the disc would clip it; they are never
 ///   marked (a mark on a jamb would close the doorway).
@@ -45,6 +45,9 @@ class SafetyGovernor {
     double hit_margin_m = 0.03;            ///< >= 0: kept between the disc and a hit
     double max_angular_speed_radps = 1.5;  ///< >= 0: the turn on the spot
     bool contact_check = true;             ///< check the hits next to known walls for contact (file comment)
+    /// >= 0: the contact check's margin: a laser hit lies on a cell's face, and with none the
+    /// disc may come to touch it (willow, nearest frontier: a collision at 0.2 m exactly).
+    double contact_margin_m = 0.01;
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
