@@ -43,23 +43,40 @@ constexpr double kMaxTimeS = 600.0;
 
 class RealisticBuilding : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 
-TEST_P(RealisticBuilding, ExploresTo95PercentWithoutTouchingAWall) {
-  const auto& [map, planner] = GetParam();
+constexpr double kNoiseStddevM = 0.03;
+constexpr double kDropout = 0.05;
+
+// One mission on the project's map `map` to kCoverageGoal, no wall-clock cap on the plans (the
+// same plans on a loaded machine); with `noise`, kNoiseStddevM range noise and kDropout dropout.
+// Asserts the coverage reached and no contact at all (no collision event, no blocked step).
+// `count_wall_band`: FrontierConfig::count_wall_band.
+void exploresWithoutTouchingAWall(const std::string& map, const std::string& planner, std::uint64_t seed, bool noise,
+                                  bool count_wall_band = false) {
   const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMapYaml(std::string(HE_PROJECT_DATA_DIR) + "/maps/" + map + ".yaml"));
   he::MissionConfig c;
   c.planner = planner;
-  c.seed = 1;
+  c.seed = seed;
   c.coverage_target = kCoverageGoal;
   c.max_time_s = kMaxTimeS;
-  c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same plans on a loaded machine
+  if (noise) {
+    c.sim.scanner.range_noise_stddev_m = kNoiseStddevM;
+    c.sim.scanner.dropout_probability = kDropout;
+  }
+  c.explorer.frontiers.count_wall_band = count_wall_band;
+  c.planners.mcts.max_plan_s = 0.0;
 #ifdef HE_UNDER_SANITIZER
   c.planners.mcts.mcts.max_iterations = 200;  // the same code paths, a fifth of the work
 #endif
   const he::MissionResult r = he::Mission(world, c).run();
-  EXPECT_GE(r.final_coverage, kCoverageGoal) << map << " / " << planner << ": " << r.stop_reason << ", unseen "
-                                             << r.unseen_explorable_m2 << " m^2";
-  EXPECT_EQ(r.collisions, 0u) << map << " / " << planner;
-  EXPECT_EQ(r.blocked_steps, 0u) << map << " / " << planner;
+  const std::string what = map + " / " + planner + " / seed " + std::to_string(seed) + (noise ? " / noise" : "");
+  EXPECT_GE(r.final_coverage, kCoverageGoal) << what << ": " << r.stop_reason << ", unseen " << r.unseen_explorable_m2 << " m^2";
+  EXPECT_EQ(r.collisions, 0u) << what;
+  EXPECT_EQ(r.blocked_steps, 0u) << what;
+}
+
+TEST_P(RealisticBuilding, ExploresTo95PercentWithoutTouchingAWall) {
+  const auto& [map, planner] = GetParam();
+  exploresWithoutTouchingAWall(map, planner, 1, false);
 }
 
 INSTANTIATE_TEST_SUITE_P(Maps, RealisticBuilding,
@@ -83,45 +100,17 @@ INSTANTIATE_TEST_SUITE_P(Aisles, RealisticBuilding,
 // explore-lite on the aisles map with the band counted (the option's own guard: it must stay able
 // to explore the aisle).
 TEST(RealisticBuildingOptions, CountingTheWallBandOpensTheAislesMouthToExploreLite) {
-  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMapYaml(std::string(HE_PROJECT_DATA_DIR) + "/maps/aisles.yaml"));
-  he::MissionConfig c;
-  c.planner = "explore-lite";
-  c.coverage_target = kCoverageGoal;
-  c.max_time_s = kMaxTimeS;
-  c.explorer.frontiers.count_wall_band = true;
-  const he::MissionResult r = he::Mission(world, c).run();
-  EXPECT_GE(r.final_coverage, kCoverageGoal) << r.stop_reason;
-  EXPECT_EQ(r.collisions, 0u);
-  EXPECT_EQ(r.blocked_steps, 0u);
+  exploresWithoutTouchingAWall("aisles", "explore-lite", 1, false, /*count_wall_band=*/true);
 }
 
 class RealisticBuildingWithNoise : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
-
-constexpr double kNoiseStddevM = 0.03;
-constexpr double kDropout = 0.05;
 
 TEST_P(RealisticBuildingWithNoise, TheHouseTo95PercentWithoutTouchingAWall) {
   const auto& [planner, seed] = GetParam();
 #ifdef HE_UNDER_SANITIZER
   if (seed != 1) GTEST_SKIP() << "seed 1 only under the sanitizers";
 #endif
-  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMapYaml(std::string(HE_PROJECT_DATA_DIR) + "/maps/house.yaml"));
-  he::MissionConfig c;
-  c.planner = planner;
-  c.seed = static_cast<std::uint64_t>(seed);
-  c.coverage_target = kCoverageGoal;
-  c.max_time_s = kMaxTimeS;
-  c.sim.scanner.range_noise_stddev_m = kNoiseStddevM;
-  c.sim.scanner.dropout_probability = kDropout;
-  c.planners.mcts.max_plan_s = 0.0;
-#ifdef HE_UNDER_SANITIZER
-  c.planners.mcts.mcts.max_iterations = 200;
-#endif
-  const he::MissionResult r = he::Mission(world, c).run();
-  EXPECT_GE(r.final_coverage, kCoverageGoal) << planner << " seed " << seed << ": " << r.stop_reason << ", unseen "
-                                             << r.unseen_explorable_m2 << " m^2";
-  EXPECT_EQ(r.collisions, 0u) << planner << " seed " << seed;
-  EXPECT_EQ(r.blocked_steps, 0u) << planner << " seed " << seed;
+  exploresWithoutTouchingAWall("house", planner, static_cast<std::uint64_t>(seed), true);
 }
 
 INSTANTIATE_TEST_SUITE_P(House, RealisticBuildingWithNoise,
