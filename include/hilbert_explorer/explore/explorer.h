@@ -95,6 +95,9 @@
 ///   path to go it had while it was current at some time within the last `progress_timeout_s`,
 ///   so a robot that swings between two goals (each choice undoing the other) blacklists them in
 ///   turn instead of driving for ever.
+/// - A frontier goal reached (its path ended) is looked at: the next scan is integrated where the
+///   robot stands; chosen again from the same spot, the goal is given up (goal_monitor.h,
+///   Counters::goals_unresolved).
 /// - A path is blocked when a point of it ahead of the robot lost its clearance (robot radius plus
 ///   half the margin) since it was planned; the leading stretch of a path that starts inside that
 ///   clearance (the robot within the margin of a wall or of a new obstacle: the path search plans
