@@ -97,7 +97,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["hit_stops"] = r.hit_stops;
   j["stalls"] = r.stalls;
   j["back_outs"] = r.back_outs;
-  j["arrival_holds"] = r.arrival_holds;
+  j["goals_unresolved"] = r.goals_unresolved;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;
   j["sim_ms_total"] = r.sim_ms_total;
@@ -161,7 +161,7 @@ nlohmann::json faultsSummary(const MissionResult& r, const MissionConfig& config
                {"hit_stops", r.hit_stops},
                {"stalls", r.stalls},
                {"back_outs", r.back_outs},
-               {"arrival_holds", r.arrival_holds},
+               {"goals_unresolved", r.goals_unresolved},
                {"blacklisted_goals", r.blacklisted_goals},
                {"collisions", r.collisions},
                {"min_clearance_m", r.min_clearance_m}};

@@ -405,15 +405,14 @@ VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
   if (!plan_ && !replan_now_ && time_s < look_around_until_s_ - detail::kTieTimeS) return look_around;
   if (due) {
     if (plan_ && follower_ && follower_->done()) {
-      // At a frontier goal: the next scan is taken where the robot stands; reached again from
-      // here, the robot waits for the check period before it plans again (goal_monitor.h):
-      // planning at every step would only repeat the same plan until the progress timeout.
+      // At a frontier goal: the next scan is taken where the robot stands; a goal that scan does
+      // not resolve, chosen again from here, is given up (goal_monitor.h).
       if (plan_->mode == PlanMode::kFrontier && plan_->goal) {
-        if (!goals_.reachedAgain(*plan_->goal, pose.position(), counters_.scans_integrated)) {
+        if (goals_.reachedUnresolved(*plan_->goal, pose.position(), counters_.scans_integrated)) {
+          ++counters_.goals_blacklisted;
+          ++counters_.goals_unresolved;
+        } else {
           scan_now_ = true;
-        } else if (!replan_now_ && time_s - last_cycle_s_ < config_.check_period_s - detail::kTieTimeS) {
-          ++counters_.arrival_holds;
-          return {};
         }
       }
       dropPlan();

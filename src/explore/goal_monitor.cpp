@@ -54,11 +54,15 @@ void GoalMonitor::giveUp(const Point2& goal) {
   arrivals_.clear();
 }
 
-bool GoalMonitor::reachedAgain(const Point2& goal, const Point2& robot, std::size_t scans) {
+bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans) {
   if (!arrivals_.empty()) {
     const Arrival& a = arrivals_.back();
     if (distance(a.goal, goal) <= config_.blacklist_radius_m && distance(a.robot, robot) <= config_.same_spot_m) {
-      return scans > a.scans;  // without a fresh scan yet, the first arrival stands
+      if (scans > a.scans) {
+        giveUp(goal);
+        return true;
+      }
+      return false;  // no fresh scan yet: the first arrival stands
     }
   }
   arrivals_.assign(1, {goal, robot, scans});

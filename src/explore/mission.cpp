@@ -239,7 +239,7 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   result_.hit_stops = explorer_.counters().hit_stops;
   result_.stalls = explorer_.counters().stalls;
   result_.back_outs = explorer_.counters().back_outs;
-  result_.arrival_holds = explorer_.counters().arrival_holds;
+  result_.goals_unresolved = explorer_.counters().goals_unresolved;
   result_.blacklisted_goals = explorer_.blacklist().points.size();
   result_.paths_blocked = explorer_.counters().paths_blocked;
   result_.new_obstacle_scans = explorer_.counters().new_obstacle_scans;

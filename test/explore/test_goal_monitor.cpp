@@ -61,21 +61,23 @@ TEST(GoalMonitor, AGoalNotCurrentForTheTimeoutStartsAfresh) {
   EXPECT_TRUE(m.blacklist().points.empty());
 }
 
-TEST(GoalMonitor, AGoalReachedAgainFromTheSameSpotAfterAFreshScanIsReachedAgain) {
+TEST(GoalMonitor, AGoalReachedAgainFromTheSameSpotAfterAFreshScanIsGivenUp) {
   he::GoalMonitor m = monitor();
   const he::Point2 goal{5.0, 0.0}, here{4.9, 0.0};
-  EXPECT_FALSE(m.reachedAgain(goal, here, 10));                 // the first arrival
-  EXPECT_FALSE(m.reachedAgain(goal, here, 10));                 // again, but no scan integrated since
-  EXPECT_TRUE(m.reachedAgain({5.1, 0.1}, {4.95, 0.05}, 11));    // the same goal and spot, a fresh scan
-  EXPECT_TRUE(m.reachedAgain(goal, here, 12));                  // and so on, while it stays
-  EXPECT_TRUE(m.blacklist().points.empty());                    // the progress timeout blacklists, not this
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10));   // the first arrival
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10));   // again, but no scan integrated since
+  EXPECT_TRUE(m.reachedUnresolved({5.1, 0.1}, {4.95, 0.05}, 11));  // the same goal and spot, a fresh scan
+  ASSERT_EQ(m.blacklist().points.size(), 1u);
+  EXPECT_TRUE(m.blacklist().contains(goal));
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 12));   // a fresh record after giving up
 }
 
-TEST(GoalMonitor, ReachingANewGoalOrTheSameFromElsewhereIsNotReachingAgain) {
+TEST(GoalMonitor, ReachingANewGoalOrTheSameFromElsewhereIsNotUnresolved) {
   he::GoalMonitor m = monitor();
-  EXPECT_FALSE(m.reachedAgain({5.0, 0.0}, {4.9, 0.0}, 10));
-  EXPECT_FALSE(m.reachedAgain({8.0, 0.0}, {4.95, 0.0}, 11));  // a frontier that receded: another goal
-  EXPECT_FALSE(m.reachedAgain({8.0, 0.0}, {7.5, 0.0}, 12));   // the same goal from 2.5 m farther on
+  EXPECT_FALSE(m.reachedUnresolved({5.0, 0.0}, {4.9, 0.0}, 10));
+  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {4.95, 0.0}, 11));  // a frontier that receded: another goal
+  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {7.5, 0.0}, 12));   // the same goal from 2.5 m farther on
+  EXPECT_TRUE(m.blacklist().points.empty());
 }
 
 }  // namespace

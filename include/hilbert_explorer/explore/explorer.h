@@ -96,8 +96,8 @@
 ///   so a robot that swings between two goals (each choice undoing the other) blacklists them in
 ///   turn instead of driving for ever.
 /// - A frontier goal reached (its path ended) is looked at: the next scan is integrated where the
-///   robot stands; reached again from the same spot, the robot plans again only every
-///   `check_period_s` (goal_monitor.h; Counters::arrival_holds counts the steps it waited).
+///   robot stands; chosen again from the same spot, the goal is given up (goal_monitor.h,
+///   Counters::goals_unresolved).
 /// - A path is blocked when a point of it ahead of the robot lost its clearance (robot radius plus
 ///   half the margin) since it was planned; the leading stretch of a path that starts inside that
 ///   clearance (the robot within the margin of a wall or of a new obstacle: the path search plans
@@ -258,7 +258,7 @@ class Explorer {
     std::size_t obstacle_marks_made = 0;  ///< new-obstacle and contact marks made (renewals not counted)
     std::size_t no_return_beams_dropped = 0;  ///< no-return beams not used: they crossed a known wall
     std::size_t goals_blacklisted = 0;   ///< goals given up after the progress timeout
-    std::size_t arrival_holds = 0;       ///< steps waited at a goal reached again (goal_monitor.h)
+    std::size_t goals_unresolved = 0;    ///< of those, goals reached but not resolved (goal_monitor.h)
     std::size_t back_outs = 0;           ///< spins backed out of (spin_watch.h)
     std::size_t tight_tracking_steps = 0;  ///< steps driven with the tight look-ahead (Config::tight_lookahead_m)
   };

@@ -11,13 +11,12 @@
 /// swings between two goals (each choice undoing the other) blacklists them in turn instead of
 /// driving for ever. O(goals in the record) per call.
 ///
-/// A goal reached again: the robot's path to it ended, a scan was integrated where it stands (the
-/// explorer takes the next one whatever the travel rule says), and the planner sends it to the
-/// same goal again from within `same_spot_m` of where it arrived. The explorer then plans again
-/// only every check period (explorer.h), not at every control step (on the depot with noise 9 of
-/// 10 planning cycles were such repeats); the progress timeout blacklists the goal as before.
-/// (Blacklisting it at once left willow's start hall with its doorways blacklisted under noise:
-/// 10 % coverage.)
+/// A goal reached but not resolved: the robot's path to it ended, a scan was integrated where it
+/// stands (the explorer takes the next one whatever the travel rule says), and the planner sends
+/// it to the same goal again from within `same_spot_m` of where it arrived. Its scans do not
+/// resolve that frontier from here, and waiting would only repeat the same plan at every control
+/// step until the progress timeout (on the depot with noise, 9 of 10 planning cycles were such
+/// repeats): the goal is blacklisted at once.
 #include <vector>
 
 #include "hilbert_explorer/explore/planner.h"
@@ -46,8 +45,9 @@ class GoalMonitor {
   bool timedOut(const Point2& goal, double remaining_m, double time_s);
   /// The robot's path to `goal` ended with the robot at `robot`, after `scans` integrated scans
   /// (file comment): true when that goal was reached before from within same_spot_m of here with
-  /// fewer scans integrated. Else the arrival is recorded and false returned.
-  bool reachedAgain(const Point2& goal, const Point2& robot, std::size_t scans);
+  /// fewer scans integrated; the goal is then blacklisted (and its records dropped). Else the
+  /// arrival is recorded and false returned.
+  bool reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans);
   /// Blacklists `goal` and drops its records (and those within blacklist_radius_m of it).
   void giveUp(const Point2& goal);
   const GoalBlacklist& blacklist() const { return blacklist_; }
