@@ -408,7 +408,7 @@ VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
       // At a frontier goal: the next scan is taken where the robot stands; a goal that scan does
       // not resolve, chosen again from here, is given up (goal_monitor.h).
       if (plan_->mode == PlanMode::kFrontier && plan_->goal) {
-        if (goals_.reachedUnresolved(*plan_->goal, pose.position(), counters_.scans_integrated)) {
+        if (goals_.reachedUnresolved(*plan_->goal, pose.position(), counters_.scans_integrated, time_s)) {
           ++counters_.goals_blacklisted;
           ++counters_.goals_unresolved;
         } else {

@@ -16,6 +16,7 @@ void GoalMonitor::Config::validate() const {
   requirePositive("Explorer::Config::progress_min_m", progress_min_m);
   requirePositive("Explorer::Config::blacklist_radius_m", blacklist_radius_m);
   requirePositive("GoalMonitor::Config::same_spot_m", same_spot_m);
+  requireNonNegative("GoalMonitor::Config::min_dwell_s", min_dwell_s);
 }
 
 GoalMonitor::GoalMonitor(const Config& config) : config_((config.validate(), config)) { blacklist_.radius_m = config_.blacklist_radius_m; }
@@ -54,18 +55,18 @@ void GoalMonitor::giveUp(const Point2& goal) {
   arrivals_.clear();
 }
 
-bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans) {
+bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans, double time_s) {
   if (!arrivals_.empty()) {
     const Arrival& a = arrivals_.back();
     if (distance(a.goal, goal) <= config_.blacklist_radius_m && distance(a.robot, robot) <= config_.same_spot_m) {
-      if (scans > a.scans) {
+      if (scans > a.scans && time_s - a.time_s >= config_.min_dwell_s - detail::kTieTimeS) {
         giveUp(goal);
         return true;
       }
       return false;  // no fresh scan yet: the first arrival stands
     }
   }
-  arrivals_.assign(1, {goal, robot, scans});
+  arrivals_.assign(1, {goal, robot, scans, time_s});
   return false;
 }
 

@@ -64,19 +64,20 @@ TEST(GoalMonitor, AGoalNotCurrentForTheTimeoutStartsAfresh) {
 TEST(GoalMonitor, AGoalReachedAgainFromTheSameSpotAfterAFreshScanIsGivenUp) {
   he::GoalMonitor m = monitor();
   const he::Point2 goal{5.0, 0.0}, here{4.9, 0.0};
-  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10));   // the first arrival
-  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10));   // again, but no scan integrated since
-  EXPECT_TRUE(m.reachedUnresolved({5.1, 0.1}, {4.95, 0.05}, 11));  // the same goal and spot, a fresh scan
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10, 0.0));    // the first arrival
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 10, 1.5));    // again, but no scan integrated since
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 11, 0.5));    // a fresh scan, but within the dwell
+  EXPECT_TRUE(m.reachedUnresolved({5.1, 0.1}, {4.95, 0.05}, 11, 1.0));  // the same goal and spot, a fresh scan, 1 s on
   ASSERT_EQ(m.blacklist().points.size(), 1u);
   EXPECT_TRUE(m.blacklist().contains(goal));
-  EXPECT_FALSE(m.reachedUnresolved(goal, here, 12));   // a fresh record after giving up
+  EXPECT_FALSE(m.reachedUnresolved(goal, here, 12, 2.0));    // a fresh record after giving up
 }
 
 TEST(GoalMonitor, ReachingANewGoalOrTheSameFromElsewhereIsNotUnresolved) {
   he::GoalMonitor m = monitor();
-  EXPECT_FALSE(m.reachedUnresolved({5.0, 0.0}, {4.9, 0.0}, 10));
-  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {4.95, 0.0}, 11));  // a frontier that receded: another goal
-  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {7.5, 0.0}, 12));   // the same goal from 2.5 m farther on
+  EXPECT_FALSE(m.reachedUnresolved({5.0, 0.0}, {4.9, 0.0}, 10, 0.0));
+  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {4.95, 0.0}, 11, 2.0));  // a frontier that receded: another goal
+  EXPECT_FALSE(m.reachedUnresolved({8.0, 0.0}, {7.5, 0.0}, 12, 4.0));   // the same goal from 2.5 m farther on
   EXPECT_TRUE(m.blacklist().points.empty());
 }
 

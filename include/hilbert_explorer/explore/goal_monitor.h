@@ -13,7 +13,9 @@
 ///
 /// A goal reached but not resolved: the robot's path to it ended, a scan was integrated where it
 /// stands (the explorer takes the next one whatever the travel rule says), and the planner sends
-/// it to the same goal again from within `same_spot_m` of where it arrived. Its scans do not
+/// it to the same goal again from within `same_spot_m` of where it arrived, `min_dwell_s` or more
+/// after it first arrived (a driver whose poses and scans arrive out of step must not make a
+/// goal reached twice within a moment). Its scans do not
 /// resolve that frontier from here, and waiting would only repeat the same plan at every control
 /// step until the progress timeout (on the depot with noise, 9 of 10 planning cycles were such
 /// repeats): the goal is blacklisted at once.
@@ -31,6 +33,7 @@ class GoalMonitor {
     double progress_min_m = 0.25;      ///< > 0: this much less path to go is progress
     double blacklist_radius_m = 0.75;  ///< > 0: goals this close are the same goal
     double same_spot_m = 0.2;          ///< > 0: arrivals this close are from the same spot
+    double min_dwell_s = 1.0;          ///< >= 0: reached again only this long after the first arrival
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
@@ -44,10 +47,10 @@ class GoalMonitor {
   /// record (and those within blacklist_radius_m of it) dropped.
   bool timedOut(const Point2& goal, double remaining_m, double time_s);
   /// The robot's path to `goal` ended with the robot at `robot`, after `scans` integrated scans
-  /// (file comment): true when that goal was reached before from within same_spot_m of here with
-  /// fewer scans integrated; the goal is then blacklisted (and its records dropped). Else the
+  /// at `time_s` (file comment): true when that goal was reached before from within same_spot_m
+  /// of here, min_dwell_s or more ago, with fewer scans integrated; the goal is then blacklisted (and its records dropped). Else the
   /// arrival is recorded and false returned.
-  bool reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans);
+  bool reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans, double time_s);
   /// Blacklists `goal` and drops its records (and those within blacklist_radius_m of it).
   void giveUp(const Point2& goal);
   const GoalBlacklist& blacklist() const { return blacklist_; }
@@ -69,6 +72,7 @@ class GoalMonitor {
   struct Arrival {
     Point2 goal, robot;
     std::size_t scans = 0;
+    double time_s = 0.0;
   };
   std::vector<Arrival> arrivals_;  ///< the last one only (empty before the first)
 };
