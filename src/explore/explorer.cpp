@@ -334,8 +334,6 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
           // robot drove it), and look again from there (at most RecoveryPlanner::kMaxBackOutRuns
           // times without a planner's plan).
           if (d.stop == ExplorerStop::kStuck && recovery_.backOutsLeft() && backOut(pose, time_s)) {
-            ++counters_.back_outs;
-            recovery_.backedOut();
             st.decision = Decision::kRecovery;
             break;
           }
@@ -359,10 +357,7 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   // On the explorer's grids (scan_intake.h).
   const Pose2 pose = ScanIntake::onGrid(measured_pose);
   const double time_s = intake_.onClock(measured_time_s);
-  if (spin_watch_.spinning(pose, time_s) && backOut(pose, time_s)) {
-    ++counters_.back_outs;
-    recovery_.backedOut();
-  }
+  if (spin_watch_.spinning(pose, time_s)) backOut(pose, time_s);
   const VelocityCommand cmd = steer(pose, time_s);
   if (finished()) {
     stall_watch_.reset();
@@ -389,6 +384,8 @@ bool Explorer::backOut(const Pose2& pose, double time_s) {
   // Followed to its end without the planner's say (it is what kept the robot here), unless the
   // governor asks for a replan; at most twice the time it takes at cruise speed, plus a turn.
   backing_out_until_s_ = time_s + 2.0 * follower_->pathLengthM() / config_.follower.cruise_speed_mps + 2.0;
+  ++counters_.back_outs;
+  recovery_.backedOut();  // it stands elsewhere now: a fresh run of recoveries (recovery.h)
   return true;
 }
 

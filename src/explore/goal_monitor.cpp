@@ -52,12 +52,12 @@ void GoalMonitor::giveUp(const Point2& goal) {
   records_.erase(std::remove_if(records_.begin(), records_.end(),
                                 [&](const Record& r) { return distance(r.goal, goal) <= config_.blacklist_radius_m; }),
                  records_.end());
-  arrivals_.clear();
+  arrival_.reset();
 }
 
 bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std::size_t scans, double time_s) {
-  if (!arrivals_.empty()) {
-    const Arrival& a = arrivals_.back();
+  if (arrival_) {
+    const Arrival& a = *arrival_;
     if (distance(a.goal, goal) <= config_.blacklist_radius_m && distance(a.robot, robot) <= config_.same_spot_m) {
       if (scans > a.scans && time_s - a.time_s >= config_.min_dwell_s - detail::kTieTimeS) {
         giveUp(goal);
@@ -66,7 +66,7 @@ bool GoalMonitor::reachedUnresolved(const Point2& goal, const Point2& robot, std
       return false;  // no fresh scan yet: the first arrival stands
     }
   }
-  arrivals_.assign(1, {goal, robot, scans, time_s});
+  arrival_ = Arrival{goal, robot, scans, time_s};
   return false;
 }
 

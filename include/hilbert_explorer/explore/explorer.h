@@ -315,7 +315,8 @@ class Explorer {
   VelocityCommand steer(const Pose2& pose, double time_s);
   /// The plan and its follower are dropped.
   void dropPlan();
-  /// A spin (spin_watch.h): the way the robot came becomes the plan; false without a trail.
+  /// A spin (spin_watch.h): the way the robot came becomes the plan, counted, and the recovery
+  /// planner told; false (and nothing done) without a trail.
   bool backOut(const Pose2& pose, double time_s);
 
   Config config_;

@@ -19,6 +19,7 @@
 /// resolve that frontier from here, and waiting would only repeat the same plan at every control
 /// step until the progress timeout (on the depot with noise, 9 of 10 planning cycles were such
 /// repeats): the goal is blacklisted at once.
+#include <optional>
 #include <vector>
 
 #include "hilbert_explorer/explore/planner.h"
@@ -74,7 +75,7 @@ class GoalMonitor {
     std::size_t scans = 0;
     double time_s = 0.0;
   };
-  std::vector<Arrival> arrivals_;  ///< the last one only (empty before the first)
+  std::optional<Arrival> arrival_;  ///< the last one (none before the first, or after giving up)
 };
 
 }  // namespace hilbert_explorer
