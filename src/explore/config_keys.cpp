@@ -137,6 +137,8 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("view.occupied_min_p", "p at or above this is occupied", [](MissionConfig& c) -> double& { return c.explorer.view.occupied_min_p; }));
   k.push_back(boolean("view.free_needs_a_beam", "for the frontiers a free cell no beam reached is unknown (beam_coverage.h)",
                       [](MissionConfig& c) -> bool& { return c.explorer.view.free_needs_a_beam; }));
+  k.push_back(boolean("view.driven_space_passable", "paths may pass where the robot has driven (driven_space.h)",
+                      [](MissionConfig& c) -> bool& { return c.explorer.view.driven_space_passable; }));
   k.push_back(dbl("view.wall_band_m", "in-between cells this close to a wall are not unknown",
                   [](MissionConfig& c) -> double& { return c.explorer.view.wall_band_m; }));
   k.push_back(dbl("view.clearance_margin_m", "kept free around the footprint when planning",

@@ -165,6 +165,7 @@ Explorer::Explorer(const Config& config, std::unique_ptr<Planner> planner)
       to_points_(config_.map.training),
       fd_memory_(config_.map.map, config_.fd_memory_decay_per_scan),
       beams_(config_.map.map.resolution_m, config_.map.map.block_size_cells),
+      driven_(config_.map.map.resolution_m, config_.map.map.block_size_cells),
       gate_(config_.integrate_min_travel_m, config_.integrate_min_turn_rad),
       obstacles_(obstacleMemoryConfig(config_)),
       safety_(safetyConfig(config_)),
@@ -232,16 +233,16 @@ bool Explorer::addScan(const LaserScan& measured) {
 
 bool Explorer::remainingPathBlocked(const Pose2& pose) const {
   if (!plan_ || !follower_ || !view_) return false;
-  // The path was planned with the clearance margin where it fits and the passage margin where it
-  // does not; a newly seen obstacle that leaves the passage disc free still lets it pass.
-  const double radius = config_.view.passageRadiusM();
+  // The path was planned with the clearance margin where it fits and the passage margin (or the
+  // way the robot came, driven_space.h) where it does not; a newly seen obstacle that leaves the
+  // passage disc free still lets it pass.
   const double s0 = follower_->progressM();
   // A path that starts inside that clearance leads out of it (the path search's way out of a
   // tight spot): its leading stretch near the robot is not held against it.
   bool leaving = true;
   for (const Point2& p : samplePath(plan_->path, s0, follower_->pathLengthM(), 0.1)) {
     if (distance(p, pose.position()) < 0.05) continue;
-    const bool safe = view_->isSafe(p, radius);
+    const bool safe = view_->isPassable(p);
     if (leaving && !safe && distance(p, pose.position()) <= config_.paths.start_search_radius_m) continue;
     leaving = false;
     if (!safe) return true;
@@ -279,7 +280,7 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
   const double cpu0 = threadCpuMs();
   auto t0 = Clock::now();
   obstacles_.expire(intake_.newestStampS());  // the marks no hit renewed
-  view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacles_.centres(), &beams_);
+  view_ = std::make_unique<MapView>(map_.map(), &fd_memory_, config_.view, 1.0, obstacles_.centres(), &beams_, &driven_);
   frontiers_ = detectFrontiers(*view_, config_.frontiers);
   const bool path_blocked = remainingPathBlocked(pose);
   if (path_blocked) ++counters_.paths_blocked;
@@ -357,6 +358,8 @@ VelocityCommand Explorer::update(const Pose2& measured_pose, double measured_tim
   // On the explorer's grids (scan_intake.h).
   const Pose2 pose = ScanIntake::onGrid(measured_pose);
   const double time_s = intake_.onClock(measured_time_s);
+  driven_.add(last_position_.value_or(pose.position()), pose.position());
+  last_position_ = pose.position();
   if (spin_watch_.spinning(pose, time_s)) backOut(pose, time_s);
   const VelocityCommand cmd = steer(pose, time_s);
   if (finished()) {
@@ -394,7 +397,9 @@ VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
   if (plan_ && follower_) {
     if (follower_->done()) due = true;
     if (plan_->commit_m > 0.0 && follower_->progressM() >= plan_->commit_m) due = true;
-    if (time_s < backing_out_until_s_ && !follower_->done() && !replan_now_) due = false;
+    // A back-out is followed to its end or its time: a safety stop on the way (the raw hits of the
+    // clutter it backs out of) slows or turns it, and does not start the next back-out at once.
+    if (time_s < backing_out_until_s_ && !follower_->done()) due = false;
   }
   // A retry (recovery.h): a fresh look needs fresh scans, and a robot that stands still
   // integrates none; it turns on the spot until the next cycle.

@@ -8,6 +8,7 @@
 
 #include "hilbert_explorer/config_check.h"
 #include "hilbert_explorer/explore/beam_coverage.h"
+#include "hilbert_explorer/explore/driven_space.h"
 
 namespace hilbert_explorer {
 
@@ -80,7 +81,7 @@ cv::Mat FrontierDynamicsMemory::window(const GridGeometry& grid) const {
 // ---- MapView ----------------------------------------------------------------------------------------
 
 MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, const MapViewConfig& config, double pad_m,
-                 const std::vector<Point2>& seen_obstacles, const BeamCoverage* beam_coverage)
+                 const std::vector<Point2>& seen_obstacles, const BeamCoverage* beam_coverage, const DrivenSpace* driven)
     : config_(config) {
   config_.validate();
   requireNonNegative("MapView pad_m", pad_m);
@@ -152,6 +153,30 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
     }
   }
   distance_ = distanceToSolidCentres(blockedMask(), /*border_is_solid=*/true);
+  driven_ = cv::Mat::zeros(geometry_.size_y, geometry_.size_x, CV_8U);
+  if (driven && config_.driven_space_passable && driven->cells() > 0) {
+    // The robot's own disc, not the passage disc: an uncertain band beside the way back does not
+    // close it, an occupied cell (a wall the map grew into the way, an obstacle mark) does.
+    const cv::Mat d = driven->window(geometry_);
+    const auto offsets = footprintOffsets(geometry_.resolution_m, config_.robot_radius_m);
+    for (int r = 0; r < geometry_.size_y; ++r) {
+      const std::uint8_t* dr = d.ptr<std::uint8_t>(r);
+      for (int c = 0; c < geometry_.size_x; ++c) {
+        if (!dr[c]) continue;
+        const bool clear = std::all_of(offsets.begin(), offsets.end(), [&](const std::pair<int, int>& o) {
+          const int x = c + o.first, y = r + o.second;
+          return geometry_.contains(x, y) && class_.at<std::uint8_t>(y, x) != static_cast<std::uint8_t>(CellClass::kOccupied);
+        });
+        if (clear) driven_.at<std::uint8_t>(r, c) = 255;
+      }
+    }
+  }
+}
+
+bool MapView::isPassable(const Point2& q) const {
+  if (isSafe(q, config_.passageRadiusM())) return true;
+  const int ix = geometry_.cellX(q.x_m), iy = geometry_.cellY(q.y_m);
+  return geometry_.contains(ix, iy) && driven_.at<std::uint8_t>(iy, ix) != 0;
 }
 
 CellClass MapView::classAt(const Point2& q) const {

@@ -29,6 +29,7 @@ PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearc
   config_.validate();
   const GridGeometry& g = view_.geometry();
   cspace_ = fitMask(view_.blockedMask(), view_.config().passageRadiusM());
+  cv::bitwise_or(cspace_, view_.drivenPassable(), cspace_);  // the way the robot came (driven_space.h)
   wide_ = view_.config().passageRadiusM() < view_.config().safetyRadiusM()
               ? fitMask(view_.blockedMask(), view_.config().safetyRadiusM())
               : cspace_;

@@ -146,6 +146,7 @@
 #include "hilbert_explorer/control/pure_pursuit.h"
 #include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/beam_coverage.h"
+#include "hilbert_explorer/explore/driven_space.h"
 #include "hilbert_explorer/explore/frontiers.h"
 #include "hilbert_explorer/explore/goal_monitor.h"
 #include "hilbert_explorer/explore/map_view.h"
@@ -290,6 +291,8 @@ class Explorer {
   const FrontierDynamicsMemory& frontierMemory() const { return fd_memory_; }
   /// The cells the integrated scans' beams reached (beam_coverage.h).
   const BeamCoverage& beamCoverage() const { return beams_; }
+  /// The cells the robot's centre passed through (driven_space.h).
+  const DrivenSpace& drivenSpace() const { return driven_; }
   /// The last cycle's view and frontiers (null before the first cycle).
   const MapView* lastView() const { return view_.get(); }
   const FrontierSet* lastFrontiers() const { return frontiers_ ? &*frontiers_ : nullptr; }
@@ -325,6 +328,8 @@ class Explorer {
   ScanToTrainingData to_points_;
   FrontierDynamicsMemory fd_memory_;
   BeamCoverage beams_;
+  DrivenSpace driven_;
+  std::optional<Point2> last_position_;  ///< the pose of the last update(), for driven_
   ScanIntake intake_;
   IntegrationGate gate_;
   ObstacleMemory obstacles_;

@@ -31,7 +31,9 @@
 /// overlaps no blocked cell (exact disc-square test, accelerated by a distance transform). Paths
 /// (path_search.h) may pass where only robot_radius_m + passage_margin_m is free, at a cost: the
 /// BHM's walls are smooth over a kernel's length (0.1-0.2 m each side), so a doorway of a metre
-/// can leave less than the full margin of free cells and would otherwise never be passed. Unknown
+/// can leave less than the full margin of free cells and would otherwise never be passed; and
+/// through the cells the robot drove through where its own disc overlaps no occupied cell
+/// (driven_space.h: the way back through a doorway the uncertain bands closed). Unknown
 /// space is transparent for the sensor models (that is where information is) but never for the
 /// robot: a 360-degree, 8 m laser sees the next metre long before the robot gets there, so this
 /// costs no coverage and it means no plan ever enters space nobody has looked at (move_base's
@@ -63,6 +65,7 @@
 namespace hilbert_explorer {
 
 class BeamCoverage;
+class DrivenSpace;
 
 /// Class of one view cell (see the file comment).
 enum class CellClass : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2, kUncertain = 3 };
@@ -80,6 +83,10 @@ struct MapViewConfig {
   /// reached is unknown, or uncertain near a wall, so the space the map's smoothing spreads free
   /// into (behind a pillar, round a shelf end) gives frontiers (file comment).
   bool free_needs_a_beam = true;
+  /// With the explorer's driven space (driven_space.h): a cell the robot's centre passed through
+  /// is passable for paths (isPassable) where the robot's own disc overlaps no occupied cell, so
+  /// a doorway the map's uncertain bands close behind the robot still leads back out.
+  bool driven_space_passable = true;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// robot_radius_m + clearance_margin_m: the disc that must stay in free space.
@@ -121,9 +128,11 @@ class MapView {
   /// (an obstacle that appeared where the map is confident of free space: the Explorer's obstacle
   /// marks, explorer.h). O(points) on top of the rest.
   /// `beam_coverage` (may be null: every cell counts as covered) says which cells a beam reached
-  /// (MapViewConfig::free_needs_a_beam).
+  /// (MapViewConfig::free_needs_a_beam). `driven` (may be null: none) is where the robot has been
+  /// (MapViewConfig::driven_space_passable); O(driven cells x footprint cells) on top.
   MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, const MapViewConfig& config, double pad_m = 1.0,
-          const std::vector<Point2>& seen_obstacles = {}, const BeamCoverage* beam_coverage = nullptr);
+          const std::vector<Point2>& seen_obstacles = {}, const BeamCoverage* beam_coverage = nullptr,
+          const DrivenSpace* driven = nullptr);
 
   const GridGeometry& geometry() const { return geometry_; }
   const MapViewConfig& config() const { return config_; }
@@ -147,6 +156,12 @@ class MapView {
   bool isSafe(const Point2& c) const { return isSafe(c, config_.safetyRadiusM()); }
   /// The same for any radius <= config().safetyRadiusM() + one cell (other radii: exact slow path).
   bool isSafe(const Point2& c, double radius_m) const;
+  /// CV_8U 255 / 0: the driven cells whose robot disc (robot_radius_m) overlaps no kOccupied cell
+  /// (file comment of driven_space.h); all 0 without driven space.
+  const cv::Mat& drivenPassable() const { return driven_; }
+  /// Whether a path may pass through `c`: the passage disc (passageRadiusM) is safe there, or its
+  /// cell is drivenPassable. What the path search's configuration space holds (path_search.h).
+  bool isPassable(const Point2& c) const;
   /// Distance from the cell holding `c` to the nearest blocked cell's centre, metres (0 if blocked
   /// or outside). An estimate within one cell diagonal of the true clearance.
   double clearanceM(const Point2& c) const;
@@ -159,7 +174,7 @@ class MapView {
  private:
   GridGeometry geometry_;
   MapViewConfig config_;
-  cv::Mat class_, frontier_class_, p_, variance_, entropy_, fd_, blocked_, distance_;
+  cv::Mat class_, frontier_class_, p_, variance_, entropy_, fd_, blocked_, distance_, driven_;
   std::size_t counts_[4] = {0, 0, 0, 0};
 };
 

@@ -2,7 +2,8 @@
 /// \file path_search.h
 /// Shortest paths for the robot's footprint on a MapView: Dijkstra from the robot over the
 /// configuration space (the cells whose centre's passage disc, MapViewConfig::passageRadiusM(),
-/// lies in known-free space: geometry/grid_mask.h fitMask of the view's blocked cells),
+/// lies in known-free space: geometry/grid_mask.h fitMask of the view's blocked cells, and the
+/// cells the robot drove through where its own disc fits, MapView::drivenPassable),
 /// 8-connected, with a cost for passing close to obstacles (so a path keeps to the middle of a
 /// narrow passage); paths come back as polylines shortened by line of sight where the full safety
 /// disc (MapViewConfig::safetyRadiusM()) fits all along the shortcut, and cell by cell where it

@@ -1,0 +1,119 @@
+// Driven space: the cells the robot's centre passed through are recorded along each segment (not
+// across a jump); in the map view they let paths through a doorway whose uncertain bands leave
+// less than the passage disc, unless something occupied is within the robot's own disc there.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "explore/explore_worlds.h"
+#include "hilbert_explorer/explore/driven_space.h"
+#include "hilbert_explorer/explore/path_search.h"
+
+namespace he = hilbert_explorer;
+using he::explore_test::paintWorld;
+using he::explore_test::scannedMap;
+
+namespace {
+
+constexpr double kRes = 0.1;
+constexpr int kBlock = 16;
+
+TEST(DrivenSpace, MarksEveryCellOfASegment) {
+  he::DrivenSpace d(kRes, kBlock);
+  d.add({0.05, 0.05}, {0.45, 0.05});
+  EXPECT_EQ(d.cells(), 5u);
+  for (int i = 0; i <= 4; ++i) EXPECT_TRUE(d.driven({0.05 + kRes * i, 0.05})) << i;
+  EXPECT_FALSE(d.driven({0.05, 0.15}));
+  EXPECT_FALSE(d.driven({0.55, 0.05}));
+  d.add({0.45, 0.05}, {0.45, 0.05});  // standing still: nothing new
+  EXPECT_EQ(d.cells(), 5u);
+  // A diagonal: the cells it crosses are connected (no gap a path search could not follow).
+  he::DrivenSpace diag(kRes, kBlock);
+  diag.add({-0.23, -0.21}, {0.12, 0.09});
+  const he::GridGeometry g{-1.0, -1.0, kRes, 20, 20};
+  const cv::Mat w = diag.window(g);
+  EXPECT_EQ(static_cast<std::size_t>(cv::countNonZero(w)), diag.cells());
+  EXPECT_NE(w.at<std::uint8_t>(g.cellY(-0.21), g.cellX(-0.23)), 0);
+  EXPECT_NE(w.at<std::uint8_t>(g.cellY(0.09), g.cellX(0.12)), 0);
+  cv::Mat labels;
+  EXPECT_EQ(cv::connectedComponents(w, labels, 8), 2) << "one 8-connected run of cells (and the background)";
+}
+
+TEST(DrivenSpace, AJumpMarksOnlyWhereTheRobotLanded) {
+  he::DrivenSpace d(kRes, kBlock);
+  d.add({0.05, 0.05}, {0.05 + 2.0 * he::DrivenSpace::kMaxStepM, 0.05});
+  EXPECT_EQ(d.cells(), 1u);
+  EXPECT_TRUE(d.driven({0.05 + 2.0 * he::DrivenSpace::kMaxStepM, 0.05}));
+  d.add({std::nan(""), 0.0}, {3.05, 3.05});  // no previous pose
+  EXPECT_EQ(d.cells(), 2u);
+  d.add({3.05, 3.05}, {std::nan(""), 3.05});  // a bad pose marks nothing
+  EXPECT_EQ(d.cells(), 2u);
+  EXPECT_THROW(he::DrivenSpace(0.0, kBlock), std::invalid_argument);
+  EXPECT_THROW(he::DrivenSpace(kRes, 0), std::invalid_argument);
+}
+
+// Two rooms joined by a doorway of kDoorWidthM in a 0.2 m wall at x = kWallX: wide enough for the
+// robot's 0.4 m disc, too narrow for the passage disc once the map's smooth walls are classed.
+struct NarrowDoor : ::testing::Test {
+  static constexpr double kDoorY = 3.0, kDoorWidthM = 0.6, kWallX = 4.5;
+  std::shared_ptr<const he::GroundTruthGrid> world =
+      paintWorld(9.0, 6.0, {{0.5, 1.0, 4.4, 5.0}, {4.6, 1.0, 8.5, 5.0},
+                            {4.3, kDoorY - 0.5 * kDoorWidthM, 4.7, kDoorY + 0.5 * kDoorWidthM}});
+  he::RealTimeHilbertMap map = scannedMap(*world, {{2.5, 3.0, 0.0}, {6.5, 3.0, 0.0}, {3.8, 3.0, 0.0}, {5.2, 3.0, 0.0}});
+  he::DrivenSpace driven{map.map().config().resolution_m, map.map().config().block_size_cells};
+  void driveThrough() {
+    he::Point2 last{2.5, kDoorY};
+    for (double x = 2.5; x <= 6.5 + 1e-9; x += 0.025) {  // one 0.05 s step at 0.5 m/s
+      driven.add(last, {x, kDoorY});
+      last = {x, kDoorY};
+    }
+  }
+};
+
+TEST_F(NarrowDoor, TheMapClosesTheDoorForThePassageDisc) {
+  const he::MapView view(map.map(), nullptr, he::MapViewConfig());
+  const he::PathSearch search(view, {2.5, kDoorY});
+  EXPECT_FALSE(search.reachable(search.cellOf({6.5, kDoorY})));
+  EXPECT_FALSE(view.isPassable({kWallX, kDoorY}));
+}
+
+TEST_F(NarrowDoor, TheWayTheRobotCameStaysOpen) {
+  driveThrough();
+  const he::MapView view(map.map(), nullptr, he::MapViewConfig(), 1.0, {}, nullptr, &driven);
+  EXPECT_TRUE(view.isPassable({kWallX, kDoorY}));
+  const he::PathSearch search(view, {6.5, kDoorY});
+  const std::int32_t goal = search.cellOf({2.5, kDoorY});
+  ASSERT_TRUE(search.reachable(goal));
+  // Through the doorway the path keeps to the driven cells; nowhere does the robot's disc overlap
+  // an occupied cell of the view.
+  const std::vector<he::Point2> path = search.pathTo(goal);
+  const he::GridGeometry& g = view.geometry();
+  const auto offsets = he::footprintOffsets(g.resolution_m, view.config().robot_radius_m);
+  for (const he::Point2& p : path) {
+    if (std::abs(p.x_m - kWallX) < 0.3) {
+      EXPECT_TRUE(driven.driven(p)) << p.x_m << ", " << p.y_m;
+    }
+    for (const auto& [dx, dy] : offsets) {
+      EXPECT_NE(view.classes().at<std::uint8_t>(g.cellY(p.y_m) + dy, g.cellX(p.x_m) + dx), static_cast<std::uint8_t>(he::CellClass::kOccupied))
+          << p.x_m << ", " << p.y_m;
+    }
+  }
+  // Off: the door is closed again.
+  he::MapViewConfig off;
+  off.driven_space_passable = false;
+  const he::MapView off_view(map.map(), nullptr, off, 1.0, {}, nullptr, &driven);
+  EXPECT_FALSE(off_view.isPassable({kWallX, kDoorY}));
+}
+
+TEST_F(NarrowDoor, SomethingOccupiedInTheDoorwayClosesItAgain) {
+  driveThrough();
+  // An obstacle mark (something that appeared since the robot passed) in the doorway.
+  const he::MapView view(map.map(), nullptr, he::MapViewConfig(), 1.0, {{kWallX, kDoorY}}, nullptr, &driven);
+  EXPECT_FALSE(view.isPassable({kWallX, kDoorY}));
+  const he::PathSearch search(view, {6.5, kDoorY});
+  EXPECT_FALSE(search.reachable(search.cellOf({2.5, kDoorY})));
+}
+
+}  // namespace
