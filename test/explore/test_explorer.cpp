@@ -154,6 +154,40 @@ TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
   }
 }
 
+// Willow's start hall with laser noise, nearest frontier, the first 240 s: with seed 3 the robot
+// drove into a gap between the hall's furniture that the noisy map then closed behind it, and
+// stopped "no_frontiers" at 9.8 % after 174 s (the way it came is passable now, driven_space.h);
+// with seed 1 it spent its three back-outs of the clutter north of the hall in 0.15 s, each cut
+// short by a safety stop, and stopped "stuck" after 166 s (a back-out now runs to its end). Both
+// must still be exploring at 240 s, without a collision. Under the sanitizers seed 3 only.
+class WillowWithNoise : public ::testing::TestWithParam<int> {};
+
+TEST_P(WillowWithNoise, TheStartHallDoesNotTrapTheRobot) {
+#ifdef HE_UNDER_SANITIZER
+  if (GetParam() != 3) GTEST_SKIP() << "seed 3 only under the sanitizers";
+#endif
+  const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
+  HE_SKIP_UNLESS_SHARED_DATA(path);
+  he::MapImageOptions image;
+  image.resolution_m = 0.1;  // the MANIFEST's
+  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
+  he::MissionConfig c;
+  c.planner = "nearest-frontier";
+  c.seed = static_cast<std::uint64_t>(GetParam());
+  c.start = he::Pose2{20.0, 30.0, 0.0};
+  c.max_time_s = 240.0;
+  c.sim.scanner.range_noise_stddev_m = 0.03;
+  c.sim.scanner.dropout_probability = 0.05;
+  constexpr double kLeastPathM = 80.0;  // the trapped runs stopped after 65.0 and 68.5 m
+  const he::MissionResult r = he::Mission(world, c).run();
+  EXPECT_EQ(r.stop_reason, "max_time") << "coverage " << r.final_coverage << ", path " << r.path_m << " m";
+  EXPECT_GT(r.path_m, kLeastPathM);
+  EXPECT_EQ(r.collisions, 0u);
+  EXPECT_EQ(r.blocked_steps, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, WillowWithNoise, ::testing::Values(1, 3));
+
 }  // namespace
 
 // A robot that does not move although it is told to (a bumper, a wheel against something no
