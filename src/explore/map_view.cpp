@@ -112,9 +112,13 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
     const int ix = geometry_.cellX(q.x_m), iy = geometry_.cellY(q.y_m);
     if (geometry_.contains(ix, iy)) occupied.at<std::uint8_t>(iy, ix) = 2;  // 2: occupied by a mark, whatever p says
   }
-  cv::Mat near_wall = occupied;
+  // Into its own buffer: dilated in place, `occupied` would spread each mark's 2 over the band
+  // (a mark of one cell closed a 0.6 m passage beside it).
+  cv::Mat near_wall;
   if (config_.wall_band_m > 0.0) {
     cv::dilate(occupied, near_wall, footprintKernel(geometry_.resolution_m, config_.wall_band_m + 0.5 * geometry_.resolution_m));
+  } else {
+    near_wall = occupied;
   }
   // Cells no beam reached (beam_coverage.h); all count as reached without the coverage.
   const cv::Mat beams = beam_coverage && config_.free_needs_a_beam ? beam_coverage->window(geometry_)

@@ -42,6 +42,30 @@ TEST_F(ClosedRoom, ClassesFollowTheGroundTruth) {
   EXPECT_TRUE(he::detectFrontiers(view).frontiers.empty());
 }
 
+// An obstacle mark (a point of seen_obstacles) makes its own cell occupied, whatever the map says,
+// and no other: the wall band around it is uncertain only where the map is in between (the band's
+// dilation once spread the mark over 0.25 m and closed a 0.6 m passage beside it on willow).
+TEST_F(ClosedRoom, AnObstacleMarkOccupiesItsOwnCellOnly) {
+  const he::Point2 mark{4.05, 3.05};
+  const he::MapView marked(map.map(), nullptr, he::MapViewConfig(), 1.0, {mark});
+  const he::GridGeometry& g = marked.geometry();
+  const int mx = g.cellX(mark.x_m), my = g.cellY(mark.y_m);
+  std::size_t changed = 0;
+  for (int iy = 0; iy < g.size_y; ++iy) {
+    for (int ix = 0; ix < g.size_x; ++ix) {
+      const auto a = view.classes().at<std::uint8_t>(iy, ix), b = marked.classes().at<std::uint8_t>(iy, ix);
+      if (a == b) continue;
+      ++changed;
+      EXPECT_TRUE(ix == mx && iy == my) << "cell " << ix << ", " << iy << " changed class";
+    }
+  }
+  EXPECT_EQ(changed, 1u);
+  EXPECT_EQ(marked.classAt(mark), he::CellClass::kOccupied);
+  EXPECT_EQ(marked.classAt({mark.x_m + 0.1, mark.y_m}), he::CellClass::kFree);
+  // The passage disc keeps its distance from the one cell: it fits 0.3 m from the mark's centre.
+  EXPECT_TRUE(marked.isSafe({mark.x_m + 0.3, mark.y_m}, marked.config().passageRadiusM()));
+}
+
 TEST_F(ClosedRoom, DiscCheckEqualsTheBruteForceOracle) {
   const he::GridGeometry& g = view.geometry();
   std::mt19937_64 rng(kSeed);
