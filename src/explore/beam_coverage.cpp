@@ -6,7 +6,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "hilbert_explorer/config_check.h"
 
 namespace hilbert_explorer {
 namespace {
@@ -14,12 +13,10 @@ constexpr int kShift = 8;  // sub-cell vertex coordinates for OpenCV's fills: 1/
 constexpr std::size_t kMaxGapBeams = 3;  // two valid beams this many increments apart still span a triangle
 }  // namespace
 
-BeamCoverage::BeamCoverage(double resolution_m, int block_size_cells) : resolution_m_(resolution_m), blocks_(block_size_cells) {
-  requirePositive("BeamCoverage resolution_m", resolution_m);
-  requireField(block_size_cells >= 1, "BeamCoverage block_size_cells", ">= 1", block_size_cells);
-}
+BeamCoverage::BeamCoverage(double resolution_m, int block_size_cells) : cells_(resolution_m, block_size_cells, "BeamCoverage") {}
 
 void BeamCoverage::addScan(const LaserScan& scan, double max_range_m, double no_return_length_m, double footprint_radius_m) {
+  const double res = cells_.resolutionM();
   const Pose2& T = scan.T_map_sensor;
   std::vector<Point2> ends(scan.ranges_m.size());
   std::vector<std::uint8_t> valid(scan.ranges_m.size(), 0);
@@ -40,15 +37,15 @@ void BeamCoverage::addScan(const LaserScan& scan, double max_range_m, double no_
     y1 = std::max(y1, ends[i].y_m);
   }
   // A window of the lattice round the fans, one cell of margin.
-  const auto cx0 = static_cast<std::int32_t>(std::floor(x0 / resolution_m_)) - 1;
-  const auto cy0 = static_cast<std::int32_t>(std::floor(y0 / resolution_m_)) - 1;
-  const int nx = static_cast<int>(std::floor(x1 / resolution_m_)) + 2 - cx0;
-  const int ny = static_cast<int>(std::floor(y1 / resolution_m_)) + 2 - cy0;
+  const auto cx0 = static_cast<std::int32_t>(std::floor(x0 / res)) - 1;
+  const auto cy0 = static_cast<std::int32_t>(std::floor(y0 / res)) - 1;
+  const int nx = static_cast<int>(std::floor(x1 / res)) + 2 - cx0;
+  const int ny = static_cast<int>(std::floor(y1 / res)) + 2 - cy0;
   cv::Mat fan = cv::Mat::zeros(ny, nx, CV_8U);
   // OpenCV's pixel (c, r) has its centre at integer (c, r): cell c covers [c - 0.5, c + 0.5).
   const auto px = [&](const Point2& p) {
-    return cv::Point(static_cast<int>(std::lround(((p.x_m / resolution_m_) - cx0 - 0.5) * (1 << kShift))),
-                     static_cast<int>(std::lround(((p.y_m / resolution_m_) - cy0 - 0.5) * (1 << kShift))));
+    return cv::Point(static_cast<int>(std::lround(((p.x_m / res) - cx0 - 0.5) * (1 << kShift))),
+                     static_cast<int>(std::lround(((p.y_m / res) - cy0 - 0.5) * (1 << kShift))));
   };
   const cv::Point origin = px(T.position());
   const std::size_t n = ends.size();
@@ -69,41 +66,15 @@ void BeamCoverage::addScan(const LaserScan& scan, double max_range_m, double no_
     cv::fillConvexPoly(fan, tri, 3, cv::Scalar(1), cv::LINE_8, kShift);
   }
   if (footprint_radius_m > 0.0) {
-    cv::circle(fan, origin, static_cast<int>(std::lround(footprint_radius_m / resolution_m_ * (1 << kShift))), cv::Scalar(1),
+    cv::circle(fan, origin, static_cast<int>(std::lround(footprint_radius_m / res * (1 << kShift))), cv::Scalar(1),
                cv::FILLED, cv::LINE_8, kShift);
   }
-  const std::int32_t B = blocks_.blockSize();
-  const auto area = static_cast<std::size_t>(blocks_.blockArea());
   for (int r = 0; r < ny; ++r) {
     const std::uint8_t* row = fan.ptr<std::uint8_t>(r);
     for (int c = 0; c < nx; ++c) {
-      if (!row[c]) continue;
-      const std::int32_t cx = cx0 + c, cy = cy0 + r;
-      bool added = false;
-      const std::int32_t b = blocks_.findOrAdd(floorDiv(cx, B), floorDiv(cy, B), &added);
-      if (added) value_.resize(value_.size() + area, 0);
-      std::uint8_t& v = value_[static_cast<std::size_t>(blocks_.slot(b, cx, cy))];
-      covered_cells_ += v ? 0 : 1;
-      v = 1;
+      if (row[c]) cells_.set(cx0 + c, cy0 + r);
     }
   }
-}
-
-cv::Mat BeamCoverage::window(const GridGeometry& grid) const {
-  cv::Mat out = cv::Mat::zeros(grid.size_y, grid.size_x, CV_8U);
-  forEachInWindow(blocks_, std::llround(grid.origin_x_m / resolution_m_), std::llround(grid.origin_y_m / resolution_m_), grid.size_x,
-                  grid.size_y, [&](std::int64_t r, std::int64_t c, std::int64_t slot) {
-                    out.ptr<std::uint8_t>(static_cast<int>(r))[c] = value_[static_cast<std::size_t>(slot)];
-                  });
-  return out;
-}
-
-bool BeamCoverage::covered(const Point2& p) const {
-  const auto cx = static_cast<std::int32_t>(std::floor(p.x_m / resolution_m_));
-  const auto cy = static_cast<std::int32_t>(std::floor(p.y_m / resolution_m_));
-  const std::int32_t B = blocks_.blockSize();
-  const std::int32_t b = blocks_.find(floorDiv(cx, B), floorDiv(cy, B));
-  return b >= 0 && value_[static_cast<std::size_t>(blocks_.slot(b, cx, cy))] != 0;
 }
 
 }  // namespace hilbert_explorer

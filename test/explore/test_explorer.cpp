@@ -130,12 +130,17 @@ TEST(Explorer, TheSameMeasurementsAsRosCarriesThemGiveTheSameCommandsBitForBit) 
 // the frontiers needing beams its path no longer meets one within 150 s for seeds 4-7, even with
 // the look-ahead off, so this is a guard (no contact, every collision logged on the path) and the
 // check itself is tested on its own (test_safety_governor.cpp: a raw hit ahead slows or stops).
-TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
-  const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
-  HE_SKIP_UNLESS_SHARED_DATA(path);
+// willow-full.pgm at the MANIFEST's 0.1 m/px.
+std::shared_ptr<const he::GroundTruthGrid> willow(const std::string& path) {
   he::MapImageOptions image;
-  image.resolution_m = 0.1;  // the MANIFEST's
-  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
+  image.resolution_m = 0.1;
+  return std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
+}
+const std::string kWillowPath = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
+
+TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
+  HE_SKIP_UNLESS_SHARED_DATA(kWillowPath);
+  const auto world = willow(kWillowPath);
   he::MissionConfig c;
   c.seed = 4;
   c.start = he::Pose2{20.0, 30.0, 0.0};
@@ -166,11 +171,8 @@ TEST_P(WillowWithNoise, TheStartHallDoesNotTrapTheRobot) {
 #ifdef HE_UNDER_SANITIZER
   if (GetParam() != 3) GTEST_SKIP() << "seed 3 only under the sanitizers";
 #endif
-  const std::string path = std::string(HE_SHARED_DATA_DIR) + "/maps/other/willow-full.pgm";
-  HE_SKIP_UNLESS_SHARED_DATA(path);
-  he::MapImageOptions image;
-  image.resolution_m = 0.1;  // the MANIFEST's
-  const auto world = std::make_shared<const he::GroundTruthGrid>(he::loadMap(path, image));
+  HE_SKIP_UNLESS_SHARED_DATA(kWillowPath);
+  const auto world = willow(kWillowPath);
   he::MissionConfig c;
   c.planner = "nearest-frontier";
   c.seed = static_cast<std::uint64_t>(GetParam());

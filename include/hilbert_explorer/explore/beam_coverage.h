@@ -21,7 +21,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "hilbert_explorer/geometry/block_index.h"
+#include "hilbert_explorer/geometry/block_mask.h"
 #include "hilbert_explorer/geometry/grid_geometry.h"
 #include "hilbert_explorer/types.h"
 
@@ -39,17 +39,14 @@ class BeamCoverage {
   /// `no_return_length_m` from the sensor (0: such beams are invalid).
   void addScan(const LaserScan& scan, double max_range_m, double no_return_length_m, double footprint_radius_m);
   /// 1 where covered, 0 elsewhere, on a window of the lattice (CV_8U, row = grid row iy).
-  cv::Mat window(const GridGeometry& grid) const;
+  cv::Mat window(const GridGeometry& grid) const { return cells_.window(grid); }
   /// Whether the cell holding `p` is covered.
-  bool covered(const Point2& p) const;
+  bool covered(const Point2& p) const { return cells_.test(p); }
   /// Covered cells, for tests and reports.
-  std::size_t coveredCells() const { return covered_cells_; }
+  std::size_t coveredCells() const { return cells_.count(); }
 
  private:
-  double resolution_m_;
-  BlockIndex blocks_;
-  std::vector<std::uint8_t> value_;  ///< per cell slot
-  std::size_t covered_cells_ = 0;
+  BlockMask cells_;
 };
 
 }  // namespace hilbert_explorer

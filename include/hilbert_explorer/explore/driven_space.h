@@ -14,12 +14,10 @@
 /// Block-sparse like the fused map (its resolution and block size): memory grows with the driven
 /// area. O(length / resolution) per segment.
 #include <cstddef>
-#include <cstdint>
-#include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "hilbert_explorer/geometry/block_index.h"
+#include "hilbert_explorer/geometry/block_mask.h"
 #include "hilbert_explorer/geometry/grid_geometry.h"
 #include "hilbert_explorer/types.h"
 
@@ -36,19 +34,15 @@ class DrivenSpace {
   /// localisation correction, did not sweep the space between).
   void add(const Point2& from, const Point2& to);
   /// 1 where driven, 0 elsewhere, on a window of the lattice (CV_8U, row = grid row iy).
-  cv::Mat window(const GridGeometry& grid) const;
+  cv::Mat window(const GridGeometry& grid) const { return cells_.window(grid); }
   /// Whether the cell holding `p` was driven through.
-  bool driven(const Point2& p) const;
-  std::size_t cells() const { return cells_; }
+  bool driven(const Point2& p) const { return cells_.test(p); }
+  std::size_t cells() const { return cells_.count(); }
 
   static constexpr double kMaxStepM = 0.5;
 
  private:
-  void mark(const Point2& p);
-  double resolution_m_;
-  BlockIndex blocks_;
-  std::vector<std::uint8_t> value_;  ///< per cell slot
-  std::size_t cells_ = 0;
+  BlockMask cells_;
 };
 
 }  // namespace hilbert_explorer
