@@ -112,8 +112,10 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
     const int ix = geometry_.cellX(q.x_m), iy = geometry_.cellY(q.y_m);
     if (geometry_.contains(ix, iy)) occupied.at<std::uint8_t>(iy, ix) = 2;  // 2: occupied by a mark, whatever p says
   }
-  // Into its own buffer: dilated in place, `occupied` would spread each mark's 2 over the band
-  // (a mark of one cell closed a 0.6 m passage beside it).
+  // The band is the dilation of the occupied mask, marks (2) included: a mark blocks its band too.
+  // A mark is one laser hit on something the map has not learned (a chair leg, a speck the map
+  // smooths away), of unknown extent; its cell alone let plans pass close by it, and explore-lite
+  // then stood at a speck of the warehouse turning for 340 s (82.2 %; 99.1 % with the band).
   cv::Mat near_wall;
   if (config_.wall_band_m > 0.0) {
     cv::dilate(occupied, near_wall, footprintKernel(geometry_.resolution_m, config_.wall_band_m + 0.5 * geometry_.resolution_m));
@@ -128,7 +130,7 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
     const std::uint8_t* k = w.predicted.ptr<std::uint8_t>(r);
     const std::uint8_t* beam = beams.ptr<std::uint8_t>(r);
     const std::uint8_t* wall = near_wall.ptr<std::uint8_t>(r);
-    const std::uint8_t* mark = occupied.ptr<std::uint8_t>(r);
+    const std::uint8_t* mark = near_wall.ptr<std::uint8_t>(r);  // 2 within the band of a mark
     std::uint8_t* cls = class_.ptr<std::uint8_t>(r);
     std::uint8_t* fcls = frontier_class_.ptr<std::uint8_t>(r);
     std::uint8_t* blk = blocked_.ptr<std::uint8_t>(r);

@@ -2,6 +2,7 @@
 // memory, and frontier detection, on worlds scanned by the simulated laser.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -42,28 +43,37 @@ TEST_F(ClosedRoom, ClassesFollowTheGroundTruth) {
   EXPECT_TRUE(he::detectFrontiers(view).frontiers.empty());
 }
 
-// An obstacle mark (a point of seen_obstacles) makes its own cell occupied, whatever the map says,
-// and no other: the wall band around it is uncertain only where the map is in between (the band's
-// dilation once spread the mark over 0.25 m and closed a 0.6 m passage beside it on willow).
-TEST_F(ClosedRoom, AnObstacleMarkOccupiesItsOwnCellOnly) {
+// An obstacle mark (a point of seen_obstacles) makes the cells within the wall band of its cell
+// occupied, whatever the map says, and no others (map_view.cpp: a mark is a hit on something of
+// unknown extent); with no band, its own cell only.
+TEST_F(ClosedRoom, AnObstacleMarkBlocksItsWallBand) {
   const he::Point2 mark{4.05, 3.05};
-  const he::MapView marked(map.map(), nullptr, he::MapViewConfig(), 1.0, {mark});
+  const he::MapViewConfig config;
+  const he::MapView marked(map.map(), nullptr, config, 1.0, {mark});
   const he::GridGeometry& g = marked.geometry();
   const int mx = g.cellX(mark.x_m), my = g.cellY(mark.y_m);
+  const auto band = he::footprintOffsets(g.resolution_m, config.wall_band_m + 0.5 * g.resolution_m);
+  const auto inBand = [&](int ix, int iy) {
+    return std::any_of(band.begin(), band.end(), [&](const std::pair<int, int>& o) { return ix == mx + o.first && iy == my + o.second; });
+  };
   std::size_t changed = 0;
   for (int iy = 0; iy < g.size_y; ++iy) {
     for (int ix = 0; ix < g.size_x; ++ix) {
       const auto a = view.classes().at<std::uint8_t>(iy, ix), b = marked.classes().at<std::uint8_t>(iy, ix);
-      if (a == b) continue;
-      ++changed;
-      EXPECT_TRUE(ix == mx && iy == my) << "cell " << ix << ", " << iy << " changed class";
+      if (inBand(ix, iy)) {
+        EXPECT_EQ(b, static_cast<std::uint8_t>(he::CellClass::kOccupied)) << "cell " << ix << ", " << iy;
+      } else if (a != b) {
+        ++changed;
+      }
     }
   }
-  EXPECT_EQ(changed, 1u);
-  EXPECT_EQ(marked.classAt(mark), he::CellClass::kOccupied);
-  EXPECT_EQ(marked.classAt({mark.x_m + 0.1, mark.y_m}), he::CellClass::kFree);
-  // The passage disc keeps its distance from the one cell: it fits 0.3 m from the mark's centre.
-  EXPECT_TRUE(marked.isSafe({mark.x_m + 0.3, mark.y_m}, marked.config().passageRadiusM()));
+  EXPECT_EQ(changed, 0u) << "cells beyond the mark's band changed class";
+  EXPECT_EQ(marked.classAt({mark.x_m + config.wall_band_m + 0.15, mark.y_m}), he::CellClass::kFree);
+  he::MapViewConfig no_band;
+  no_band.wall_band_m = 0.0;
+  const he::MapView single(map.map(), nullptr, no_band, 1.0, {mark});
+  EXPECT_EQ(single.classAt(mark), he::CellClass::kOccupied);
+  EXPECT_EQ(single.classAt({mark.x_m + 0.1, mark.y_m}), he::CellClass::kFree);
 }
 
 TEST_F(ClosedRoom, DiscCheckEqualsTheBruteForceOracle) {
