@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
-
 
 namespace hilbert_explorer {
 namespace {

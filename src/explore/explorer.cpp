@@ -384,8 +384,10 @@ bool Explorer::backOut(const Pose2& pose, double time_s) {
   plan.mode = PlanMode::kRecovery;
   dropPlan();
   adopt(std::move(plan), pose, time_s);
-  // Followed to its end without the planner's say (it is what kept the robot here), unless the
-  // governor asks for a replan; at most twice the time it takes at cruise speed, plus a turn.
+  // Followed to its end without the planner's say (it is what kept the robot here), whatever asks
+  // for a replan meanwhile (a safety stop, a new obstacle, the stall watch: they wait until it
+  // ends; the governor still checks every command); at most twice the time it takes at cruise
+  // speed, plus a turn.
   backing_out_until_s_ = time_s + 2.0 * follower_->pathLengthM() / config_.follower.cruise_speed_mps + 2.0;
   ++counters_.back_outs;
   recovery_.backedOut();  // it stands elsewhere now: a fresh run of recoveries (recovery.h)

@@ -29,10 +29,12 @@ PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearc
   config_.validate();
   const GridGeometry& g = view_.geometry();
   cspace_ = fitMask(view_.blockedMask(), view_.config().passageRadiusM());
-  cv::bitwise_or(cspace_, view_.drivenPassable(), cspace_);  // the way the robot came (driven_space.h)
+  // The shortcuts' space is the safety disc's alone (never the driven cells, where only the
+  // robot's own disc fits), so it is taken before the driven cells join the configuration space.
   wide_ = view_.config().passageRadiusM() < view_.config().safetyRadiusM()
               ? fitMask(view_.blockedMask(), view_.config().safetyRadiusM())
-              : cspace_;
+              : cspace_.clone();
+  cv::bitwise_or(cspace_, view_.drivenPassable(), cspace_);  // the way the robot came (driven_space.h)
   const std::size_t n = g.numCells();
   constexpr float kInf = std::numeric_limits<float>::infinity();
   cost_.assign(n, kInf);

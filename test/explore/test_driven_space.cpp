@@ -29,7 +29,8 @@ TEST(DrivenSpace, MarksEveryCellOfASegment) {
   EXPECT_FALSE(d.driven({0.55, 0.05}));
   d.add({0.45, 0.05}, {0.45, 0.05});  // standing still: nothing new
   EXPECT_EQ(d.cells(), 5u);
-  // A diagonal: the cells it crosses are connected (no gap a path search could not follow).
+  // A diagonal: its cells form one 8-connected run (a quarter cell apart, samples may step across
+  // a corner; the path search's diagonal steps need both side cells, so such a step is closed).
   he::DrivenSpace diag(kRes, kBlock);
   diag.add({-0.23, -0.21}, {0.12, 0.09});
   const he::GridGeometry g{-1.0, -1.0, kRes, 20, 20};
@@ -105,6 +106,21 @@ TEST_F(NarrowDoor, TheWayTheRobotCameStaysOpen) {
   off.driven_space_passable = false;
   const he::MapView off_view(map.map(), nullptr, off, 1.0, {}, nullptr, &driven);
   EXPECT_FALSE(off_view.isPassable({kWallX, kDoorY}));
+}
+
+// Shortcuts by line of sight stay where the safety disc fits: the driven cells join the
+// configuration space, never the wide space (also when the passage disc is the safety disc).
+TEST_F(NarrowDoor, DrivenCellsGiveNoShortcutSpace) {
+  driveThrough();
+  he::MapViewConfig same;
+  same.passage_margin_m = same.clearance_margin_m;
+  const he::MapView view(map.map(), nullptr, same, 1.0, {}, nullptr, &driven);
+  const he::PathSearch search(view, {6.5, kDoorY});
+  const std::int32_t door = search.cellOf({kWallX, kDoorY});
+  ASSERT_GE(door, 0);
+  EXPECT_NE(search.configurationSpace().ptr<std::uint8_t>(0)[door], 0);
+  EXPECT_EQ(search.wideSpace().ptr<std::uint8_t>(0)[door], 0);
+  EXPECT_TRUE(search.reachable(search.cellOf({2.5, kDoorY})));
 }
 
 TEST_F(NarrowDoor, SomethingOccupiedInTheDoorwayClosesItAgain) {

@@ -125,8 +125,9 @@
 ///   turning on the spot while its plans keep changing or held by the look-ahead in a gap it
 ///   cannot leave (spin_watch.h; the stall watch does not see it: nothing drives it forwards). It
 ///   backs out the way it came: the trail of positions it drove through, followed back for
-///   `back_out_m` without the planner's say (it is what kept the robot there), unless the
-///   look-ahead asks for a replan. Counted in Counters::back_outs. A robot about to stop
+///   `back_out_m` without the planner's say (it is what kept the robot there), to its end or for
+///   at most twice the time it takes at cruise speed plus 2 s: a replan asked for meanwhile (a
+///   safety stop in the clutter it backs out of) waits until then. Counted in Counters::back_outs. A robot about to stop
 ///   "stuck" backs out so too before it gives up, and a back-out starts a fresh run of recoveries
 ///   (RecoveryPlanner::kMaxBackOutRuns times without a planner's plan).
 /// - A retry (no move to make) turns the robot on the spot until the next cycle: standing still,
