@@ -43,6 +43,19 @@ inline RealTimeHilbertMap scannedMap(const GroundTruthGrid& world, const std::ve
   return map;
 }
 
+/// Two 4 m rooms (x 0.5-4.4 and 4.6-8.5, y 1-5) in a 9 m x 6 m world, joined by a doorway of
+/// `door_width_m` centred at y = 3 in the 0.2 m wall at x = 4.5, scanned into the explorer's map
+/// from both rooms and from 0.7 m in front of the doorway on either side.
+struct TwoRoomsWithADoor {
+  static constexpr double kDoorY = 3.0, kWallX = 4.5;
+  explicit TwoRoomsWithADoor(double door_width_m)
+      : world(paintWorld(9.0, 6.0, {{0.5, 1.0, 4.4, 5.0}, {4.6, 1.0, 8.5, 5.0},
+                                    {4.3, kDoorY - 0.5 * door_width_m, 4.7, kDoorY + 0.5 * door_width_m}})),
+        map(scannedMap(*world, {{2.5, 3.0, 0.0}, {6.5, 3.0, 0.0}, {3.8, 3.0, 0.0}, {5.2, 3.0, 0.0}})) {}
+  std::shared_ptr<const GroundTruthGrid> world;
+  RealTimeHilbertMap map;
+};
+
 /// An 8 m x 4 m room (x 0.5-8.5, y 1-5) in a 9 m x 6 m world, scanned from (3, 3) and (6, 3)
 /// into the explorer's map, and that map's view: the scene of the explorer parts' unit tests.
 struct ScannedRoom {

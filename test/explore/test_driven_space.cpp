@@ -12,8 +12,6 @@
 #include "hilbert_explorer/explore/path_search.h"
 
 namespace he = hilbert_explorer;
-using he::explore_test::paintWorld;
-using he::explore_test::scannedMap;
 
 namespace {
 
@@ -57,12 +55,9 @@ TEST(DrivenSpace, AJumpMarksOnlyWhereTheRobotLanded) {
 
 // Two rooms joined by a doorway of kDoorWidthM in a 0.2 m wall at x = kWallX: wide enough for the
 // robot's 0.4 m disc, too narrow for the passage disc once the map's smooth walls are classed.
-struct NarrowDoor : ::testing::Test {
-  static constexpr double kDoorY = 3.0, kDoorWidthM = 0.6, kWallX = 4.5;
-  std::shared_ptr<const he::GroundTruthGrid> world =
-      paintWorld(9.0, 6.0, {{0.5, 1.0, 4.4, 5.0}, {4.6, 1.0, 8.5, 5.0},
-                            {4.3, kDoorY - 0.5 * kDoorWidthM, 4.7, kDoorY + 0.5 * kDoorWidthM}});
-  he::RealTimeHilbertMap map = scannedMap(*world, {{2.5, 3.0, 0.0}, {6.5, 3.0, 0.0}, {3.8, 3.0, 0.0}, {5.2, 3.0, 0.0}});
+struct NarrowDoor : ::testing::Test, he::explore_test::TwoRoomsWithADoor {
+  static constexpr double kDoorWidthM = 0.6;
+  NarrowDoor() : TwoRoomsWithADoor(kDoorWidthM) {}
   he::DrivenSpace driven{map.map().config().resolution_m, map.map().config().block_size_cells};
   void driveThrough() {
     he::Point2 last{2.5, kDoorY};

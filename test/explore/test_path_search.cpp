@@ -94,12 +94,8 @@ TEST(PathSearch, FrontierGoalsAreReachableCellsNearTheirFrontier) {
 // Two 4 m rooms joined through a 0.2 m wall by a 0.8 m doorway, scanned from both rooms and from
 // either side of the door: the smooth walls leave the safety disc (0.3 m) no room in the doorway,
 // the passage disc (0.22 m) a little.
-struct Doorway : ::testing::Test {
-  static constexpr double kDoorY = 3.0, kDoorWidthM = 0.8, kWallX = 4.5;
-  std::shared_ptr<const he::GroundTruthGrid> world =
-      paintWorld(9.0, 6.0, {{0.5, 1.0, 4.4, 5.0}, {4.6, 1.0, 8.5, 5.0},
-                            {4.3, kDoorY - 0.5 * kDoorWidthM, 4.7, kDoorY + 0.5 * kDoorWidthM}});
-  he::RealTimeHilbertMap map = scannedMap(*world, {{2.5, 3.0, 0.0}, {6.5, 3.0, 0.0}, {3.8, 3.0, 0.0}, {5.2, 3.0, 0.0}});
+struct Doorway : ::testing::Test, he::explore_test::TwoRoomsWithADoor {
+  Doorway() : TwoRoomsWithADoor(0.8) {}
   he::MapView view{map.map(), nullptr, he::MapViewConfig()};
 };
 
