@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hilbert_explorer/config_check.h"
+#include "hilbert_explorer/geometry/cell_key.h"
 #include "hilbert_explorer/geometry/grid_traversal.h"
 
 namespace hilbert_explorer {
@@ -122,15 +123,12 @@ void InformationGrid::gainAt(const Point2& origin, double* entropy_nats_m2, doub
 std::int64_t InformationGrid::keyOf(std::int32_t cell) const {
   const std::int64_t cx = lattice_x0_ + cell % geometry_.size_x;
   const std::int64_t cy = lattice_y0_ + cell / geometry_.size_x;
-  // Packed through unsigned arithmetic (shifting a negative value is undefined before C++20).
-  return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
-                                   static_cast<std::uint32_t>(cy));
+  return static_cast<std::int64_t>(packCellKey(static_cast<std::int32_t>(cx), static_cast<std::int32_t>(cy)));
 }
 
 std::int32_t InformationGrid::cellOfKey(std::int64_t key) const {
   const auto u = static_cast<std::uint64_t>(key);
-  const std::int64_t cx = static_cast<std::int32_t>(static_cast<std::uint32_t>(u >> 32));
-  const std::int64_t cy = static_cast<std::int32_t>(static_cast<std::uint32_t>(u & 0xffffffffu));
+  const std::int64_t cx = cellKeyX(u), cy = cellKeyY(u);
   const std::int64_t ix = cx - lattice_x0_, iy = cy - lattice_y0_;
   if (ix < 0 || iy < 0 || ix >= geometry_.size_x || iy >= geometry_.size_y) return -1;
   return static_cast<std::int32_t>(iy * geometry_.size_x + ix);

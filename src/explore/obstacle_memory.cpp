@@ -6,20 +6,20 @@
 
 #include "hilbert_explorer/config_check.h"
 #include "hilbert_explorer/explore/map_view.h"
+#include "hilbert_explorer/geometry/cell_key.h"
 
 namespace hilbert_explorer {
 namespace {
 
-// A mark's key: its cell (of side cell_m), x in the high and y in the low 32 bits.
+// A mark's key: its cell (of side cell_m), geometry/cell_key.h.
 std::int64_t markKey(const Point2& p, double cell_m) {
-  const auto cx = static_cast<std::int64_t>(std::floor(p.x_m / cell_m));
-  const auto cy = static_cast<std::int64_t>(std::floor(p.y_m / cell_m));
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(cx) << 32) ^ (cy & 0xffffffffLL);
+  const auto cx = static_cast<std::int32_t>(std::floor(p.x_m / cell_m));
+  const auto cy = static_cast<std::int32_t>(std::floor(p.y_m / cell_m));
+  return static_cast<std::int64_t>(packCellKey(cx, cy));
 }
 Point2 markCentre(std::int64_t key, double cell_m) {
-  const std::int64_t cx = key >> 32;  // arithmetic shift: the sign of cx comes back
-  const auto cy = static_cast<std::int64_t>(static_cast<std::int32_t>(key & 0xffffffffLL));
-  return {(static_cast<double>(cx) + 0.5) * cell_m, (static_cast<double>(cy) + 0.5) * cell_m};
+  const auto k = static_cast<std::uint64_t>(key);
+  return {(static_cast<double>(cellKeyX(k)) + 0.5) * cell_m, (static_cast<double>(cellKeyY(k)) + 0.5) * cell_m};
 }
 void expireMarks(std::unordered_map<std::int64_t, double>& marks, double now_s, double memory_s) {
   for (auto it = marks.begin(); it != marks.end();) it = now_s - it->second > memory_s ? marks.erase(it) : std::next(it);

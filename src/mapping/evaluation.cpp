@@ -8,7 +8,7 @@
 #include <string>
 
 #include "hilbert_explorer/config_check.h"
-#include "splitmix64.h"
+#include "hilbert_explorer/splitmix64.h"
 
 namespace hilbert_explorer {
 double rocAuc(const std::vector<double>& scores, const std::vector<std::uint8_t>& labels) {
@@ -93,7 +93,7 @@ std::vector<LabelledPoint> HeldOutPoints::operator()(const std::vector<UsableBea
                                                      std::uint64_t scan_index) const {
   std::vector<LabelledPoint> out;
   out.reserve(beams.size() * 4);
-  std::uint64_t state = detail::streamState(config_.seed, scan_index);  // the scan's own stream
+  std::uint64_t state = streamState(config_.seed, scan_index);  // the scan's own stream
   for (const UsableBeam& b : beams) {
     if (b.hit) out.push_back({b.end.x_m, b.end.y_m, true});
     if (!(b.length_m > 0.0)) continue;
@@ -102,7 +102,7 @@ std::vector<LabelledPoint> HeldOutPoints::operator()(const std::vector<UsableBea
     const double ux = (b.end.x_m - b.origin.x_m) / b.length_m, uy = (b.end.y_m - b.origin.y_m) / b.length_m;
     for (int k = 0; k < n; ++k) {
       // Stratified: the same expression as ScanToTrainingData's free points (same numbers as before).
-      const double t = config_.placement == HoldoutPlacement::kRandom ? b.length_m * detail::uniformOpen01(state)
+      const double t = config_.placement == HoldoutPlacement::kRandom ? b.length_m * uniformOpen01(state)
                                                                        : b.length_m * (k + 0.5) / n;
       out.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
     }

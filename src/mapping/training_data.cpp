@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "hilbert_explorer/config_check.h"
-#include "splitmix64.h"
+#include "hilbert_explorer/splitmix64.h"
 
 namespace hilbert_explorer {
 
@@ -110,24 +110,24 @@ TrainingData ScanToTrainingData::operator()(const LaserScan& scan) const {
   // The scan's own stream, from the scan itself: the same scan always gets the same offsets.
   std::uint64_t key = keyOf(scan.stamp_s, 1e6);
   for (const double v : {scan.T_map_sensor.x_m, scan.T_map_sensor.y_m, scan.T_map_sensor.theta_rad}) {
-    key = detail::streamState(key, keyOf(v, 1e6));
+    key = streamState(key, keyOf(v, 1e6));
   }
-  std::uint64_t state = detail::streamState(config_.seed, key);
+  std::uint64_t state = streamState(config_.seed, key);
   // The near-hit points' own stream (a different key), so that the comb does not depend on them.
-  std::uint64_t near_state = detail::streamState(config_.seed, detail::streamState(key, 0x6e6561722d686974ull));
+  std::uint64_t near_state = streamState(config_.seed, streamState(key, 0x6e6561722d686974ull));
   const double near_span_m = config_.near_hit_free_max_m - config_.near_hit_free_min_m;
   for (const UsableBeam& b : beams) {
     if (b.hit) out.points.push_back({b.end.x_m, b.end.y_m, true});
     const int n_free = std::max(1, static_cast<int>(std::floor(b.length_m / config_.free_sample_spacing_m)));
     const double ux = (b.end.x_m - b.origin.x_m) / b.length_m, uy = (b.end.y_m - b.origin.y_m) / b.length_m;
-    const double off = shift ? detail::uniformOpen01(state) : 0.5;
+    const double off = shift ? uniformOpen01(state) : 0.5;
     for (int k = 0; k < n_free; ++k) {
       const double t = b.length_m * (k + off) / n_free;
       out.points.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
     }
     if (!b.hit) continue;
     for (int k = 0; k < config_.near_hit_free_points; ++k) {
-      const double back_m = config_.near_hit_free_min_m + near_span_m * detail::uniformOpen01(near_state);
+      const double back_m = config_.near_hit_free_min_m + near_span_m * uniformOpen01(near_state);
       if (back_m >= b.length_m) continue;
       const double t = b.length_m - back_m;
       out.points.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});

@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "hilbert_explorer/geometry/cell_key.h"
+
 namespace hilbert_explorer {
 
 /// floor(a / b) for b > 0 (C++ division truncates towards zero).
@@ -79,12 +81,8 @@ class BlockIndex {
   }
 
   /// Packs block coordinates into one 64-bit key (every value is some block's key).
-  static std::uint64_t key(std::int32_t bi, std::int32_t bj) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bi)) << 32) | static_cast<std::uint32_t>(bj);
-  }
-  static BlockCoord unpack(std::uint64_t k) {
-    return {static_cast<std::int32_t>(k >> 32), static_cast<std::int32_t>(k & 0xffffffffu)};
-  }
+  static std::uint64_t key(std::int32_t bi, std::int32_t bj) { return packCellKey(bi, bj); }
+  static BlockCoord unpack(std::uint64_t k) { return {cellKeyX(k), cellKeyY(k)}; }
 
   /// Bytes held by the index: one bucket pointer per bucket and one node (key, value, next, hash)
   /// per entry, plus the key list.

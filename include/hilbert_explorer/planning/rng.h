@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "hilbert_explorer/splitmix64.h"
+
 namespace hilbert_explorer {
 
 /// xoshiro256**: a 64-bit UniformRandomBitGenerator (usable with `<random>` distributions too),
@@ -60,12 +62,6 @@ class Rng {
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  static std::uint64_t splitMix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
 
   std::uint64_t s_[4] = {0, 0, 0, 0};
 };
