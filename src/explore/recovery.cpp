@@ -94,7 +94,7 @@ std::optional<Plan> RecoveryPlanner::recoveryPlan(const PlanningContext& context
       const int x = cx + dx, y = cy + dy;
       if (!g.contains(x, y) || !cspace.at<std::uint8_t>(y, x)) continue;
       const Point2 c = g.cellCentre(x, y);
-      if (distance(c, p) > radius_m) continue;
+      if (distance(c, p) > radius_m || distance(c, p) < kMinRecoveryMoveCells * g.resolution_m) continue;
       const double clear = v.distanceField().at<float>(y, x) - 0.1 * distance(c, p);
       if (clear > best && clearLine(v, p, c)) {
         best = clear;

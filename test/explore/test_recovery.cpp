@@ -4,6 +4,8 @@
 // move heads for frontiers no path reaches.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/explore/frontiers.h"
 #include "hilbert_explorer/explore/map_view.h"
@@ -35,6 +37,25 @@ TEST_F(Room, ARobotInAWallsMarginMovesToClearerSpace) {
   EXPECT_TRUE(view.isSafe(target));
   EXPECT_GT(view.clearanceM(target), view.clearanceM(robot.position()));
   EXPECT_LE(std::hypot(target.x_m - robot.x_m, target.y_m - robot.y_m), 1.0 + 1e-9);
+}
+
+// A recovery move goes somewhere: never to the robot's own cell or the next (it would end at once,
+// and the run of recoveries would be used up standing still). At the room's middle, the clearest
+// cell is the robot's own; from anywhere in the room, every target is two cells away or more.
+TEST_F(Room, ARecoveryMoveNeverEndsWhereItStarts) {
+  const double least_m = he::RecoveryPlanner::kMinRecoveryMoveCells * view.geometry().resolution_m;
+  for (double x = 1.0; x <= 8.0; x += 0.35) {
+    for (double y = 1.4; y <= 4.6; y += 0.3) {
+      const he::Pose2 robot{x, y, 0.0};
+      const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0);
+      if (!plan) continue;
+      const he::Point2 target = plan->path.back();
+      EXPECT_GE(std::hypot(target.x_m - x, target.y_m - y), least_m - 1e-9) << x << ", " << y;
+    }
+  }
+  const auto middle = he::RecoveryPlanner::recoveryPlan(at({4.55, 3.05, 0.0}, none), 1.0);
+  ASSERT_TRUE(middle.has_value());
+  EXPECT_GE(std::hypot(middle->path.back().x_m - 4.55, middle->path.back().y_m - 3.05), least_m - 1e-9);
 }
 
 TEST_F(Room, RecoveriesInARowAreBoundedThenTheExplorerIsStuck) {

@@ -71,12 +71,17 @@ class RecoveryPlanner {
     if (++back_outs_ <= kMaxBackOutRuns) in_a_row_ = 0;
   }
   static constexpr int kMaxBackOutRuns = 3;
+  /// The least recovery move, in cells of the view.
+  static constexpr double kMinRecoveryMoveCells = 2.0;
   /// Whether a back-out would still start a fresh run of recoveries.
   bool backOutsLeft() const { return back_outs_ < kMaxBackOutRuns; }
 
   /// Straight to the clearest configuration-space cell within `radius_m` of the robot (the
   /// distance field minus a tenth of the distance to it) that the straight line reaches clear
-  /// (file comment); none when no such cell exists.
+  /// (file comment), at least kMinRecoveryMoveCells cells away; none when no such cell exists.
+  /// (A move to the robot's own or next cell ends at once, within the follower's goal tolerance:
+  /// the ten recoveries went by in a third of a second standing still, and the explorer stopped
+  /// while the hit marks that had closed its way, which live seconds, still stood.)
   /// O((radius / resolution)^2) plus one dilation of the view.
   static std::optional<Plan> recoveryPlan(const PlanningContext& context, double radius_m);
   /// The path to the reachable cell nearest to a frontier cell that is not blacklisted, when it is
