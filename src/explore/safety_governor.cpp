@@ -13,7 +13,8 @@ double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.
 }  // namespace
 
 bool inTheOpen(const MapView* view, const Point2& p) {
-  return !view || (view->classAt(p) == CellClass::kFree && view->clearanceM(p) >= view->geometry().resolution_m);
+  // Not next to: the nearest blocked centre is farther than a diagonal neighbour's (1.41 cells).
+  return !view || (view->classAt(p) == CellClass::kFree && view->clearanceM(p) > 1.5 * view->geometry().resolution_m);
 }
 
 void SafetyGovernor::Config::validate() const {

@@ -122,6 +122,21 @@ TEST_F(Room, TheContactCheckKeepsItsMargin) {
   EXPECT_FALSE(none.contactInTheWay(pose, v_mps, 0.0));
 }
 
+// "Next to a blocked cell" is its 8-neighbourhood: a hit in a cell beside a speck the view holds
+// (here a mark's band) is the contact check's, one cell farther it is in the open. (With the
+// 4-neighbours counted as open, hits on a small thing's face were marked, and each mark closed a
+// narrow passage beside it for its memory.)
+TEST_F(Room, HitsBesideABlockedCellAreNotInTheOpen) {
+  const he::MapView marked(map.map(), nullptr, he::MapViewConfig(), 1.0, {{5.25, 3.0}});
+  const double res = marked.geometry().resolution_m;
+  double x = 4.05;  // a cell centre
+  while (marked.classAt({x, 3.05}) == he::CellClass::kFree) x += res;
+  ASSERT_LT(x, 5.3) << "the mark's band is blocked";
+  EXPECT_FALSE(he::inTheOpen(&marked, {x - res, 3.05}));        // beside it
+  EXPECT_FALSE(he::inTheOpen(&marked, {x - res, 3.05 + res}));  // a diagonal neighbour at most
+  EXPECT_TRUE(he::inTheOpen(&marked, {x - 2.0 * res, 3.05}));   // one cell farther
+}
+
 TEST_F(Room, HitsOnWallsTheViewKnowsAreLeftToTheView) {
   EXPECT_FALSE(he::inTheOpen(&view, {4.5, 4.95}));  // the north wall's band
   EXPECT_TRUE(he::inTheOpen(&view, {4.5, 3.0}));

@@ -32,8 +32,9 @@ namespace hilbert_explorer {
 
 class MapView;
 
-/// Whether `p` lies in a view cell that is free and not next to a blocked one (true without a
-/// view): where the view holds nothing, so a laser hit there is something it lacks.
+/// Whether `p` lies in a view cell that is free and none of whose 8 neighbours is blocked (true
+/// without a view): where the view holds nothing, so a laser hit there is something it lacks. A
+/// hit beside a blocked cell lies on the face of something the view holds (a wall, a speck).
 bool inTheOpen(const MapView* view, const Point2& p);
 
 class SafetyGovernor {
