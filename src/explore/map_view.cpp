@@ -179,8 +179,9 @@ MapView::MapView(const FusedMap& map, const FrontierDynamicsMemory* fd_memory, c
   }
 }
 
-bool MapView::isPassable(const Point2& q) const {
-  if (isSafe(q, config_.passageRadiusM())) return true;
+bool MapView::isPassable(const Point2& q) const { return isSafe(q, config_.passageRadiusM()) || isDrivenPassable(q); }
+
+bool MapView::isDrivenPassable(const Point2& q) const {
   const int ix = geometry_.cellX(q.x_m), iy = geometry_.cellY(q.y_m);
   return geometry_.contains(ix, iy) && driven_.at<std::uint8_t>(iy, ix) != 0;
 }

@@ -10,6 +10,12 @@
 namespace hilbert_explorer {
 namespace {
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+// The view's check: the disc in known-free space, or a cell of the way the robot came where its
+// disc overlaps no occupied cell (MapView::isDrivenPassable): the path search plans through those,
+// and a governor that held them unsafe would stop the robot on every such path.
+bool viewAllows(const MapView& view, const Point2& p, double radius_m) {
+  return view.isSafe(p, radius_m) || view.isDrivenPassable(p);
+}
 }  // namespace
 
 bool inTheOpen(const MapView* view, const Point2& p) {
@@ -94,11 +100,11 @@ SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const Velocity
   // A robot already within its radius of blocked view cells (a map update moved a wall band onto
   // it, or it squeezed past something the map does not hold) may still move, no nearer to them.
   const double clear_now_m = view.clearanceM(pose.position());
-  const bool inside = !view.isSafe(pose.position(), config_.robot_radius_m);
+  const bool inside = !viewAllows(view, pose.position(), config_.robot_radius_m);
   for (const double scale : {1.0, 0.5, 0.25}) {
     const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.lookahead_s);
     const bool away = inside && view.clearanceM(ahead.position()) >= clear_now_m;
-    if (!away && !view.isSafe(ahead.position(), config_.robot_radius_m)) continue;
+    if (!away && !viewAllows(view, ahead.position(), config_.robot_radius_m)) continue;
     if (contactInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps)) {
       contact = true;
       continue;

@@ -8,8 +8,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "explore/explore_worlds.h"
+#include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/driven_space.h"
 #include "hilbert_explorer/explore/path_search.h"
+#include "hilbert_explorer/explore/safety_governor.h"
 
 namespace he = hilbert_explorer;
 
@@ -27,17 +29,37 @@ TEST(DrivenSpace, MarksEveryCellOfASegment) {
   EXPECT_FALSE(d.driven({0.55, 0.05}));
   d.add({0.45, 0.05}, {0.45, 0.05});  // standing still: nothing new
   EXPECT_EQ(d.cells(), 5u);
-  // A diagonal: its cells form one 8-connected run (a quarter cell apart, samples may step across
-  // a corner; the path search's diagonal steps need both side cells, so such a step is closed).
-  he::DrivenSpace diag(kRes, kBlock);
-  diag.add({-0.23, -0.21}, {0.12, 0.09});
+}
+
+// Property: random segments (diagonals and through cell corners among them) leave one
+// 4-connected run of cells holding both end cells: the path search's diagonal steps need both
+// side cells, so a trace that stepped across a corner would close the way the robot came.
+TEST(DrivenSpace, EverySegmentLeavesOneFourConnectedTrace) {
   const he::GridGeometry g{-1.0, -1.0, kRes, 20, 20};
-  const cv::Mat w = diag.window(g);
-  EXPECT_EQ(static_cast<std::size_t>(cv::countNonZero(w)), diag.cells());
-  EXPECT_NE(w.at<std::uint8_t>(g.cellY(-0.21), g.cellX(-0.23)), 0);
-  EXPECT_NE(w.at<std::uint8_t>(g.cellY(0.09), g.cellX(0.12)), 0);
-  cv::Mat labels;
-  EXPECT_EQ(cv::connectedComponents(w, labels, 8), 2) << "one 8-connected run of cells (and the background)";
+  const auto check = [&](const he::Point2& a, const he::Point2& b) {
+    he::DrivenSpace d(kRes, kBlock);
+    d.add(a, b);
+    const cv::Mat w = d.window(g);
+    ASSERT_EQ(static_cast<std::size_t>(cv::countNonZero(w)), d.cells());
+    EXPECT_NE(w.at<std::uint8_t>(g.cellY(a.y_m), g.cellX(a.x_m)), 0);
+    EXPECT_NE(w.at<std::uint8_t>(g.cellY(b.y_m), g.cellX(b.x_m)), 0);
+    cv::Mat labels;
+    EXPECT_EQ(cv::connectedComponents(w, labels, 4), 2)
+        << "one 4-connected run (and the background) from " << a.x_m << ", " << a.y_m << " to " << b.x_m << ", " << b.y_m;
+  };
+  check({-0.23, -0.21}, {0.12, 0.09});
+  check({0.05, 0.05}, {0.15, 0.15});  // through a corner exactly: cell centre to cell centre
+  check({0.35, 0.55}, {0.45, 0.45});
+  unsigned state = 7;
+  const auto uniform = [&state](double lo, double hi) {
+    state = state * 1103515245u + 12345u;
+    return lo + (hi - lo) * ((state >> 8) & 0xffff) / 65536.0;
+  };
+  for (int n = 0; n < 300; ++n) {
+    const he::Point2 a{uniform(-0.4, 0.4), uniform(-0.4, 0.4)};
+    const double heading = uniform(-3.14159, 3.14159), len = uniform(0.0, he::DrivenSpace::kMaxStepM);
+    check(a, {a.x_m + len * std::cos(heading), a.y_m + len * std::sin(heading)});
+  }
 }
 
 TEST(DrivenSpace, AJumpMarksOnlyWhereTheRobotLanded) {
@@ -125,6 +147,26 @@ TEST_F(NarrowDoor, SomethingOccupiedInTheDoorwayClosesItAgain) {
   EXPECT_FALSE(view.isPassable({kWallX, kDoorY}));
   const he::PathSearch search(view, {6.5, kDoorY});
   EXPECT_FALSE(search.reachable(search.cellOf({2.5, kDoorY})));
+}
+
+// The safety governor holds the way the robot came as the path search does: towards the door,
+// whose bands the robot's disc overlaps there, the command passes untouched on the driven cells
+// and is slowed or stopped without them (a path the governor would not follow is a stuck robot:
+// willow with noise, nearest frontier seeds 1 and 2, 101 back-outs, "no_frontiers" at 73.5 %).
+TEST_F(NarrowDoor, TheGovernorLetsTheRobotDriveTheWayItCame) {
+  driveThrough();
+  const he::MapView with(map.map(), nullptr, he::MapViewConfig(), 1.0, {}, nullptr, &driven);
+  const he::MapView without(map.map(), nullptr, he::MapViewConfig());
+  const he::SafetyGovernor governor{he::SafetyGovernor::Config()};
+  const he::Pose2 pose{kWallX - 0.2, kDoorY, 0.0};
+  const he::VelocityCommand cmd{0.5, 0.0};
+  const he::Pose2 ahead = he::integrateUnicycle(pose, cmd.v_mps, cmd.omega_radps, governor.config().lookahead_s);
+  ASSERT_FALSE(without.isSafe(ahead.position(), governor.config().robot_radius_m)) << "the bands close the door for the disc";
+  ASSERT_TRUE(with.isDrivenPassable(ahead.position()));
+  const he::SafetyGovernor::Verdict on = governor.govern(pose, cmd, with);
+  EXPECT_FALSE(on.intervened);
+  EXPECT_EQ(on.command.v_mps, cmd.v_mps);
+  EXPECT_TRUE(governor.govern(pose, cmd, without).intervened);
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ class DrivenSpace {
   /// resolution, as the fused map's) in blocks of `block_size_cells`^2; both > 0.
   DrivenSpace(double resolution_m, int block_size_cells);
 
-  /// The robot moved from `from` to `to` (map frame): marks the cells of the segment, or only
+  /// The robot moved from `from` to `to` (map frame): marks every cell the segment crosses (a
+  /// 4-connected trace: geometry/grid_traversal.h), or only
   /// `to`'s cell when the two are more than `max_step_m` apart (a pose that jumped, e.g. a
   /// localisation correction, did not sweep the space between).
   void add(const Point2& from, const Point2& to);

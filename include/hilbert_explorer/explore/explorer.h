@@ -65,7 +65,8 @@
 /// the whole of it plus the map updates since the previous cycle.
 /// Then the path follower (PurePursuit, the same for every planner) gives the command, and a
 /// safety check looks `safety_lookahead_s` ahead along its arc: if the robot's disc (without the
-/// planning margin) would leave known-free space, the same turn is tried at half and a quarter of
+/// planning margin) would leave known-free space (the way the robot came counting as such where its
+/// disc overlaps no occupied cell, as for paths: driven_space.h), the same turn is tried at half and a quarter of
 /// the speed, then turning on the spot (always safe for a disc); a straight command that is unsafe
 /// even slowly stops the robot and the next step replans. A robot whose disc already overlaps
 /// blocked view cells may take an arc that ends farther from them (else it could only turn).

@@ -159,6 +159,8 @@ class MapView {
   /// CV_8U 255 / 0: the driven cells whose robot disc (robot_radius_m) overlaps no kOccupied cell
   /// (file comment of driven_space.h); all 0 without driven space.
   const cv::Mat& drivenPassable() const { return driven_; }
+  /// Whether the cell holding `c` is drivenPassable (false outside the view).
+  bool isDrivenPassable(const Point2& c) const;
   /// Whether a path may pass through `c`: the passage disc (passageRadiusM) is safe there, or its
   /// cell is drivenPassable. What the path search's configuration space holds (path_search.h).
   bool isPassable(const Point2& c) const;

@@ -4,6 +4,7 @@
 /// follower gives is checked `lookahead_s` ahead along its arc before it reaches the robot.
 ///
 /// - **The view**: if the robot's disc (without the planning margin) would leave known-free space,
+///   off the way the robot came (MapView::isDrivenPassable, which the path search plans through),
 ///   the same turn is tried at half and a quarter of the speed, then turning on the spot (always
 ///   safe for a disc); a straight command that is unsafe even slowly stops the robot, to replan. A
 ///   robot whose disc already overlaps blocked view cells may take an arc that ends no nearer to
