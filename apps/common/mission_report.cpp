@@ -97,6 +97,7 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["hit_stops"] = r.hit_stops;
   j["stalls"] = r.stalls;
   j["back_outs"] = r.back_outs;
+  j["deflected_steps"] = r.deflected_steps;
   j["goals_unresolved"] = r.goals_unresolved;
   j["blacklisted_goals"] = r.blacklisted_goals;
   j["wall_time_s"] = r.wall_time_s;

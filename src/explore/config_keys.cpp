@@ -161,6 +161,8 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.explorer.hit_safety_range_m; }));
   k.push_back(dbl("explorer.tight_lookahead_m", "stopped at a jamb, rejoin the path this far ahead (0: never)",
                   [](MissionConfig& c) -> double& { return c.explorer.tight_lookahead_m; }));
+  k.push_back(dbl("explorer.hit_max_deflection_radps", "stopped for a hit, steer round it turning up to this much more or less (0: never)",
+                  [](MissionConfig& c) -> double& { return c.explorer.hit_max_deflection_radps; }));
   k.push_back(dbl("explorer.spin_timeout_s", "this long in one spot is a spin: back out the way the robot came (0: never)",
                   [](MissionConfig& c) -> double& { return c.explorer.spin_timeout_s; }));
   k.push_back(dbl("explorer.spin_max_motion_m", "less motion than this over the spin timeout is none",

@@ -63,6 +63,7 @@ SafetyGovernor::Config safetyConfig(const Explorer::Config& c) {
   o.max_angular_speed_radps = c.limits.max_angular_speed_radps;
   o.contact_check = c.hit_contact_check;
   o.contact_margin_m = c.hit_contact_margin_m;
+  o.max_deflection_radps = c.hit_max_deflection_radps;
   return o;
 }
 GoalMonitor::Config goalConfig(const Explorer::Config& c) {
@@ -448,6 +449,16 @@ VelocityCommand Explorer::steer(const Pose2& pose, double time_s) {
     if (t.command.v_mps != 0.0 || tight.v_mps == 0.0) {
       ++counters_.tight_tracking_steps;
       v = std::move(t);
+    }
+  }
+  if (v.for_hit && v.command.v_mps == 0.0 && cmd.v_mps != 0.0) {
+    // Still stopped for a hit: steer round it where an arc is clear, keeping the plan (a mark
+    // would close a narrow passage for its memory, and the robot would turn back).
+    if (const std::optional<VelocityCommand> d = safety_.deflected(pose, cmd, *view_)) {
+      ++counters_.deflected_steps;
+      v.command = *d;
+      v.replan = false;
+      v.hits_to_mark.clear();
     }
   }
   if (v.intervened) ++counters_.safety_stops;

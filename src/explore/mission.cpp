@@ -239,6 +239,7 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   result_.hit_stops = explorer_.counters().hit_stops;
   result_.stalls = explorer_.counters().stalls;
   result_.back_outs = explorer_.counters().back_outs;
+  result_.deflected_steps = explorer_.counters().deflected_steps;
   result_.goals_unresolved = explorer_.counters().goals_unresolved;
   result_.blacklisted_goals = explorer_.blacklist().points.size();
   result_.paths_blocked = explorer_.counters().paths_blocked;

@@ -1,6 +1,8 @@
 #include "hilbert_explorer/explore/safety_governor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "hilbert_explorer/config_check.h"
@@ -30,6 +32,7 @@ void SafetyGovernor::Config::validate() const {
   requireNonNegative("Explorer::Config::hit_safety_margin_m", hit_margin_m);
   requireNonNegative("Explorer::Config::hit_contact_margin_m", contact_margin_m);
   requireNonNegative("SafetyGovernor::Config::max_angular_speed_radps", max_angular_speed_radps);
+  requireNonNegative("Explorer::Config::hit_max_deflection_radps", max_deflection_radps);
 }
 
 SafetyGovernor::SafetyGovernor(const Config& config) : config_((config.validate(), config)) {}
@@ -87,6 +90,50 @@ std::vector<Point2> SafetyGovernor::hitsInTheWay(const Pose2& pose, double v_mps
 bool SafetyGovernor::contactInTheWay(const Pose2& pose, double v_mps, double omega_radps) const {
   const std::vector<Point2>* const lists[2] = {&contacts_, &previous_contacts_};
   return !inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m + config_.contact_margin_m, true).empty();
+}
+
+bool SafetyGovernor::arcClear(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
+                              double clear_now_m) const {
+  const Pose2 ahead = integrateUnicycle(pose, v_mps, omega_radps, config_.lookahead_s);
+  const bool away = inside && view.clearanceM(ahead.position()) >= clear_now_m;
+  if (!away && !viewAllows(view, ahead.position(), config_.robot_radius_m)) return false;
+  return !contactInTheWay(pose, v_mps, omega_radps) && hitsInTheWay(pose, v_mps, omega_radps).empty();
+}
+
+std::optional<VelocityCommand> SafetyGovernor::deflected(const Pose2& pose, const VelocityCommand& cmd,
+                                                         const MapView& view) const {
+  if (config_.max_deflection_radps <= 0.0 || config_.lookahead_s <= 0.0 || cmd.v_mps == 0.0) return std::nullopt;
+  const double clear_now_m = view.clearanceM(pose.position());
+  const bool inside = !viewAllows(view, pose.position(), config_.robot_radius_m);
+  // Between the two ways of one change of turn: the arc that ends farther from the kept hits.
+  const auto nearest_hit_m = [&](double v, double w) {
+    const Point2 end = integrateUnicycle(pose, v, w, config_.lookahead_s).position();
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto* list : {&hits_, &previous_hits_, &contacts_, &previous_contacts_}) {
+      for (const Point2& h : *list) best = std::min(best, distance(end, h));
+    }
+    return best;
+  };
+  constexpr int kSteps = 4;
+  const double w_max = config_.max_angular_speed_radps;
+  for (int k = 1; k <= kSteps; ++k) {
+    const double dw = config_.max_deflection_radps * k / kSteps;
+    for (const double scale : {1.0, 0.5}) {
+      const double v = scale * cmd.v_mps;
+      std::optional<VelocityCommand> best;
+      double best_m = -1.0;
+      for (const double w : {std::clamp(cmd.omega_radps + dw, -w_max, w_max), std::clamp(cmd.omega_radps - dw, -w_max, w_max)}) {
+        if (w == cmd.omega_radps || !arcClear(pose, v, w, view, inside, clear_now_m)) continue;
+        const double m = nearest_hit_m(v, w);
+        if (m > best_m) {
+          best_m = m;
+          best = VelocityCommand{v, w};
+        }
+      }
+      if (best) return best;
+    }
+  }
+  return std::nullopt;
 }
 
 SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/control/unicycle.h"
@@ -120,6 +121,77 @@ TEST_F(Room, TheContactCheckKeepsItsMargin) {
   he::SafetyGovernor none(config);
   none.takeHits(scan, &marked);
   EXPECT_FALSE(none.contactInTheWay(pose, v_mps, 0.0));
+}
+
+// A hit seen from `pose` at `hit`: one beam aimed at it.
+he::LaserScan beamAt(const he::Pose2& pose, const he::Point2& hit) {
+  he::LaserScan s;
+  s.T_map_sensor = {pose.x_m, pose.y_m, std::atan2(hit.y_m - pose.y_m, hit.x_m - pose.x_m)};
+  s.angle_increment_rad = 0.01;
+  s.range_max_m = 8.0;
+  s.ranges_m = {std::hypot(hit.x_m - pose.x_m, hit.y_m - pose.y_m)};
+  return s;
+}
+
+// A speck ahead and to the right: the straight arc at full speed brings the disc within the
+// margin; the governor steers round it with the least change of turn that is clear, to the left.
+TEST_F(Room, ASpeckAheadIsSteeredRoundWithTheLeastTurn) {
+  const he::Pose2 pose{4.5, 3.0, 0.0};
+  const he::Point2 speck{4.9, 2.9};
+  he::SafetyGovernor g(config);
+  g.takeHits(beamAt(pose, speck), &view);
+  ASSERT_FALSE(g.hitsInTheWay(pose, 0.5, 0.0).empty());
+  const std::optional<he::VelocityCommand> d = g.deflected(pose, {0.5, 0.0}, view);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_GT(d->v_mps, 0.0);
+  EXPECT_GT(d->omega_radps, 0.0);  // away from the speck
+  EXPECT_LE(d->omega_radps, 0.25 * config.max_deflection_radps + 1e-9);  // the least change that is clear
+  EXPECT_TRUE(g.hitsInTheWay(pose, d->v_mps, d->omega_radps).empty());
+  const he::Pose2 end = he::integrateUnicycle(pose, d->v_mps, d->omega_radps, config.lookahead_s);
+  EXPECT_TRUE(view.isSafe(end.position(), config.robot_radius_m));
+  config.max_deflection_radps = 0.0;  // off: never steers
+  he::SafetyGovernor off(config);
+  off.takeHits(beamAt(pose, speck), &view);
+  EXPECT_FALSE(off.deflected(pose, {0.5, 0.0}, view).has_value());
+}
+
+// Property: from random safe poses with a random speck near by and random commands, an arc the
+// governor steers onto ends with the disc in known-free space, clear of the speck, and turns by at
+// most max_deflection_radps more or less than the command; some commands are steered.
+TEST_F(Room, WhatItSteersOntoIsClear) {
+  he::Rng rng(12);
+  const auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
+  std::size_t steered = 0, checked = 0;
+  while (checked < 500) {
+    const he::Pose2 pose{uniform(0.8, 8.2), uniform(1.3, 4.7), uniform(-he::kPi, he::kPi)};
+    if (!view.isSafe(pose.position(), config.robot_radius_m)) continue;
+    const double bearing = pose.theta_rad + uniform(-1.0, 1.0), range = uniform(0.25, 0.6);
+    const he::Point2 speck{pose.x_m + range * std::cos(bearing), pose.y_m + range * std::sin(bearing)};
+    if (!he::inTheOpen(&view, speck)) continue;
+    ++checked;
+    he::SafetyGovernor g(config);
+    g.takeHits(beamAt(pose, speck), &view);
+    const he::VelocityCommand cmd{uniform(0.1, 0.5), uniform(-1.5, 1.5)};
+    const std::optional<he::VelocityCommand> d = g.deflected(pose, cmd, view);
+    if (!d) continue;
+    ++steered;
+    EXPECT_TRUE(g.hitsInTheWay(pose, d->v_mps, d->omega_radps).empty());
+    EXPECT_LE(std::abs(d->omega_radps - cmd.omega_radps), config.max_deflection_radps + 1e-9);
+    EXPECT_LE(std::abs(d->omega_radps), config.max_angular_speed_radps + 1e-9);
+    const he::Pose2 end = he::integrateUnicycle(pose, d->v_mps, d->omega_radps, config.lookahead_s);
+    EXPECT_TRUE(view.isSafe(end.position(), config.robot_radius_m)) << pose.x_m << ", " << pose.y_m;
+  }
+  EXPECT_GT(steered, 50u);
+}
+
+// Two specks 0.3 m apart ahead, a slot narrower than the disc: no arc is clear, so nothing.
+TEST_F(Room, NoArcThroughASlotNarrowerThanTheDisc) {
+  const he::Pose2 pose{4.5, 3.0, 0.0};
+  he::SafetyGovernor g(config);
+  g.takeHits(beamAt(pose, {4.75, 2.85}), &view);
+  g.takeHits(beamAt(pose, {4.75, 3.15}), &view);  // the two newest scans are both kept
+  EXPECT_FALSE(g.deflected(pose, {0.5, 0.0}, view).has_value());
+  EXPECT_FALSE(g.deflected(pose, {0.0, 1.0}, view).has_value());  // nothing to steer on the spot
 }
 
 // "Next to a blocked cell" is its 8-neighbourhood: a hit in a cell beside a speck the view holds

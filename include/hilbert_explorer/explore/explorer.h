@@ -84,7 +84,9 @@
 /// `tight_lookahead_m` ahead is tried instead: pure pursuit's usual look-ahead cuts the corner
 /// into a door approached from the side (the jamb's hits then stop it there for good, with noise
 /// at every scan), a shorter one rejoins the path first, which the planner checked for clearance.
-/// Counted in Counters::tight_tracking_steps. O(hits x 5 arc samples) per step.
+/// Counted in Counters::tight_tracking_steps. Still stopped for a hit, the robot steers round it
+/// where it can (SafetyGovernor::deflected, `hit_max_deflection_radps`): the hit is not marked and
+/// the plan stays. Counted in Counters::deflected_steps. O(hits x 5 arc samples) per step.
 ///
 /// ## Never stuck
 /// - No progress towards a frontier goal for `progress_timeout_s` (explore_lite's 30 s): the goal
@@ -188,6 +190,9 @@ class Explorer {
     /// point this far ahead is tried instead (the usual look-ahead cuts the corner into a narrow
     /// door's jamb; a shorter one rejoins the path first). 0: never.
     double tight_lookahead_m = 0.2;
+    /// >= 0: a command still stopped for a raw hit may turn up to this much more or less, where
+    /// that arc is clear (SafetyGovernor::deflected: steer round the hit, do not mark it). 0: never.
+    double hit_max_deflection_radps = 1.0;
     double hit_mark_memory_s = 3.0;         ///< >= 0: how long a hit that stopped the robot stays marked
     double progress_timeout_s = 30.0;       ///< > 0
     double progress_min_m = 0.25;           ///< > 0: getting this much closer to the goal is progress
@@ -264,6 +269,7 @@ class Explorer {
     std::size_t goals_unresolved = 0;    ///< of those, goals reached but not resolved (goal_monitor.h)
     std::size_t back_outs = 0;           ///< spins backed out of (spin_watch.h)
     std::size_t tight_tracking_steps = 0;  ///< steps driven with the tight look-ahead (Config::tight_lookahead_m)
+    std::size_t deflected_steps = 0;       ///< steps that steered round a hit (Config::hit_max_deflection_radps)
   };
 
   /// What the explorer saw of the scans it received (scan_intake.h).

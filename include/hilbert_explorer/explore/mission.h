@@ -108,6 +108,7 @@ struct MissionResult {
   std::size_t hit_stops = 0;   ///< of the safety interventions, those for a raw laser hit (Explorer::Counters)
   std::size_t stalls = 0;      ///< commands held without motion (Explorer::Counters)
   std::size_t back_outs = 0;   ///< spins backed out of (Explorer::Counters, spin_watch.h)
+  std::size_t deflected_steps = 0;  ///< steps steered round a raw hit (Explorer::Counters)
   std::size_t goals_unresolved = 0;  ///< of the blacklisted goals, those reached but not resolved (goal_monitor.h)
   std::size_t paths_blocked = 0;       ///< Explorer::Counters
   std::size_t new_obstacle_scans = 0;  ///< Explorer::Counters

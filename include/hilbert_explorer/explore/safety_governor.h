@@ -24,7 +24,15 @@
 ///   nearer than it is now, is unsafe. The smooth map rounds a thin wall's end (a door jamb, a wall
 ///   that ends where the map turns to unmapped space) and the disc would clip it; they are never
 ///   marked (a mark on a jamb would close the doorway).
-/// O(hits x 5 arc samples) per command.
+/// - **Steering round a hit** (`deflected`): a command stopped for a raw hit may instead turn a
+///   little more or less, up to `max_deflection_radps`, at its speed or half of it, where the arc
+///   is clear of the view, the contacts and the hits: a local planner's admissible arc. The map
+///   places a small thing (a speck, a chair leg) a few centimetres off, so a path planned past it
+///   at the margin meets its hits with laser noise; a stop marks the hits, the mark closes a
+///   narrow passage for its memory and the robot turns back, to come again when it expires, until
+///   the goals beyond are given up (docs/benchmarks.md, "Realistic maps", fourth round).
+/// O(hits x 5 arc samples) per command; `deflected` tries 16 arcs.
+#include <optional>
 #include <vector>
 
 #include "hilbert_explorer/types.h"
@@ -50,6 +58,8 @@ class SafetyGovernor {
     /// >= 0: the contact check's margin: a laser hit lies on a cell's face, and with none the
     /// disc may come to touch it (willow, nearest frontier: a collision at 0.2 m exactly).
     double contact_margin_m = 0.01;
+    /// >= 0: the most `deflected` adds to or takes from a command's turn, in four steps (0: never).
+    double max_deflection_radps = 1.0;
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
@@ -71,6 +81,11 @@ class SafetyGovernor {
   void takeHits(const LaserScan& scan, const MapView* view);
   /// `cmd` at `pose`, checked against `view` and the kept hits (file comment). O(hits).
   Verdict govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
+  /// For a command `govern` stopped for a hit or a contact: the arc nearest to it (the least
+  /// change of turn, at its speed before half of it; between two equal changes, the one that ends
+  /// farther from the nearest kept hit) that the view, the contacts and the hits all allow.
+  /// Nothing when none is (file comment). O(16 x hits x 5).
+  std::optional<VelocityCommand> deflected(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
   /// The kept hits in the open that the arc (v, omega) from `pose` brings within the disc plus
   /// hit_margin_m, nearer than they are now; empty when the arc is clear of them.
   std::vector<Point2> hitsInTheWay(const Pose2& pose, double v_mps, double omega_radps) const;
@@ -83,6 +98,10 @@ class SafetyGovernor {
   std::vector<Point2> hits_, previous_hits_;  ///< in the open, of the newest scan and the one before
   std::vector<Point2> contacts_, previous_contacts_;  ///< next to known walls, the same two scans
   /// Of `hits`, those the arc brings within `reach_m` of the disc's centre, nearer than now.
+  /// Whether the arc (v, omega) from `pose` passes every check of `govern` (`inside`: the disc
+  /// overlaps blocked view cells now, at clearance `clear_now_m`).
+  bool arcClear(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
+                double clear_now_m) const;
   std::vector<Point2> inTheWay(const std::vector<Point2>* const (&hits)[2], const Pose2& pose, double v_mps, double omega_radps,
                                double reach_m, bool first_only) const;
 };
