@@ -12,6 +12,7 @@
 #include "hilbert_explorer/explore/planners.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
+#include "hilbert_explorer/stats.h"
 #include "hilbert_explorer_ros/conversions.h"
 
 namespace hilbert_explorer_ros {
@@ -29,12 +30,9 @@ std::chrono::steady_clock::duration periodOf(double hz) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / hz));
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())) - 1));
-  return v[q <= 0.0 ? 0 : i];
-}
+// The library's quantile (stats.h: interpolated, as summary.json's), 0 when nothing was timed
+// (the report stays valid JSON).
+double quantile(const std::vector<double>& v, double q) { return v.empty() ? 0.0 : hilbert_explorer::quantile(v, q); }
 
 // Why a scan message cannot be used, or "" when it can.
 std::string invalidReason(const sensor_msgs::LaserScan& m) {
