@@ -26,8 +26,8 @@ namespace hilbert_explorer {
 struct FrontierConfig {
   double min_size_m = 0.5;  ///< drop clusters shorter than this (cells x resolution), >= 0
   /// The size test counts the wall band at a cluster's ends (file comment). Off by default: on the
-  /// 30 dungeon maps the extra small openings cost nearest frontier 2.6 % and explore-lite 2.2 %
-  /// more median path with laser noise, greedy-info 5.6 % noise-free (docs/benchmarks.md).
+  /// dungeon maps the extra small openings cost the frontier planners path (docs/benchmarks.md,
+  /// "Realistic maps", second round).
   bool count_wall_band = false;
   void validate() const;
 };

@@ -56,7 +56,7 @@ class SafetyGovernor {
     double max_angular_speed_radps = 1.5;  ///< >= 0: the turn on the spot
     bool contact_check = true;             ///< check the hits next to known walls for contact (file comment)
     /// >= 0: the contact check's margin: a laser hit lies on a cell's face, and with none the
-    /// disc may come to touch it (willow, nearest frontier: a collision at 0.2 m exactly).
+    /// disc may come to touch it (docs/benchmarks.md, "Realistic maps", second round).
     double contact_margin_m = 0.01;
     /// >= 0: the most `deflected` adds to or takes from a command's turn, in four steps (0: never).
     double max_deflection_radps = 1.0;

@@ -129,7 +129,7 @@ class FusedMap {
   /// those whose prediction the BHM's last update can have changed (a hinge it solved for lies
   /// within their kernel band; SparseBhm::predictBlock's last_update_only) and leave the others,
   /// which keep exactly their value, untouched. Exact without the BHM's global bias (its default);
-  /// RealTimeHilbertMap uses it then, which skips about a third of the region on the Intel log.
+  /// RealTimeHilbertMap uses it then (what it skips: docs/benchmarks.md, "Mapping").
   RefreshStats refresh(const ConvexRegion& region, const SparseBhm& bhm, bool changed_by_last_update = false);
   /// Throws std::invalid_argument if `region` reaches beyond the cells this map can index
   /// (|coordinate| < 1e9 cells); refresh() and allocate() would throw the same. Lets a caller check

@@ -23,8 +23,8 @@
 /// prediction can have changed. The one approximation is opt-in: with
 /// SparseBhm::Config::use_bias = true the bias weight shifts the logit of every data-informed cell
 /// a little each scan, and hull mode keeps, outside the region, the value of a cell's last
-/// re-prediction (its posterior variance shrinks like 1 / (points seen), so the drift is small:
-/// at most ~0.003 in p on the Intel log).
+/// re-prediction (its posterior variance shrinks like 1 / (points seen), so the drift is small;
+/// docs/benchmarks.md, "Mapping").
 ///
 /// ## Frames and units
 /// Map frame, metres; times in milliseconds (std::chrono::steady_clock).

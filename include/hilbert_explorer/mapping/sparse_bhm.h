@@ -43,8 +43,8 @@
 /// Without the bias (the default) mu_a is a sum of kernels of hinges with data, so it fades
 /// continuously to 0 (p = 0.5, entropy ln 2) within r_c of the last hinge any data reached: space
 /// behind a wall reads as unknown right up to the wall's blur, which reaches r_c (about one kernel
-/// radius) beyond the hits. With `use_bias = true` the learnt bias (about -2.1 on the Intel and
-/// office logs, because most training points are free) is added wherever any hinge within r_c has
+/// radius) beyond the hits. With `use_bias = true` the learnt bias (negative, because most training
+/// points are free) is added wherever any hinge within r_c has
 /// data: the space just behind a wall then reads p ~ 0.26 (free!) and jumps to 0.5 one kernel
 /// radius further out. The held-out AUC is the same either way (docs/benchmarks.md).
 ///
@@ -93,10 +93,9 @@ class SparseBhm {
   struct Config {
     // The kernel defaults were chosen on the Intel log's random-point protocol (docs/benchmarks.md,
     // "Mapping"): against 0.25 m / 27 / 1e-3 they score a higher held-out AUC on every split at
-    // about 0.7x the cost per scan (a point reaches about 6 hinges instead of 13). A kernel cut off at
-    // c leaves p a step of about c * |w| where it ends: 2 % keeps that under 0.03 (5 % was a
-    // little cheaper and left 0.06). The explorer keeps the smoother 0.25 m kernel
-    // (Explorer::Config()).
+    // less cost per scan (a point reaches fewer hinges). A kernel cut off at c leaves p a step of
+    // about c * |w| where it ends: 2 % keeps that small. The explorer keeps the smoother 0.25 m
+    // kernel (Explorer::Config()).
     double hinge_spacing_m = 0.2;     ///< lattice spacing of the hinge points
     double gamma = 50.0;              ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma) = 0.1 m)
     /// Kernel values below this are 0 (sparsity); in (0, 1). Kernel radius with the defaults
@@ -109,9 +108,8 @@ class SparseBhm {
     bool use_bias = false;
     int em_iterations = 1;            ///< variational EM iterations per scan (>= 1)
     int cg_max_iterations = 50;       ///< cap on conjugate-gradient iterations per EM iteration
-    /// Stop CG when |r| <= tol * |b|. 1e-4: on the Intel log the held-out AUC equals that of 1e-6
-    /// to 5 decimals (0.98153, the earlier 0.25 m kernel) with 4.6 instead of 8.0 CG iterations per
-    /// scan (docs/benchmarks.md).
+    /// Stop CG when |r| <= tol * |b|. 1e-4: the held-out AUC of a tighter tolerance with fewer CG
+    /// iterations per scan (docs/benchmarks.md, "Mapping").
     double cg_relative_tolerance = 1e-4;
     int block_size_hinges = 16;       ///< hinges per block side (memory granularity)
     /// Throws std::invalid_argument naming the bad field.

@@ -9,9 +9,9 @@
 ///     offset per beam, the same fraction of every stratum, so that across beams and scans the
 ///     free points reach right up to the hits, where the free space just in front of a wall must
 ///     be learnt. On the Hilbert-map accuracy protocol (held-out free points uniform along the
-///     beams) this scores 0.982 on the Intel log against 0.975 for the strata centres, at the same
-///     cost (docs/benchmarks.md); independent jitter per stratum scores the same but leaves gaps
-///     of up to 2 d/n inside a beam;
+///     beams) it scores a higher AUC than the strata centres at the same cost (docs/benchmarks.md,
+///     "Mapping"); independent jitter per stratum scores the same but leaves gaps of up to 2 d/n
+///     inside a beam;
 ///   - stratified: at the strata centres (the former default), never closer than d / (2n) to the
 ///     hit.
 /// Deterministic either way: the offsets of a scan come from `seed` and the scan itself (its stamp
@@ -68,9 +68,10 @@ class ScanToTrainingData {
   struct Config {
     double min_range_m = 0.0;              ///< ranges below max(this, scan.range_min_m) are dropped
     double max_range_m = 30.0;             ///< usable range; longer beams count as no-return
-    /// One free point per this much beam length (>= 1 per beam). 1.5 m: the same held-out AUC as
-    /// 1 m and 0.5 m on the Intel log (many scans see every stretch) at less cost; a single scan
-    /// then reads free only near its points (the explorer uses 0.5 m for that reason).
+    /// One free point per this much beam length (>= 1 per beam). 1.5 m: a log where many scans see
+    /// every stretch learns free space as well as with denser points, at less cost
+    /// (docs/benchmarks.md, "Mapping"); a single scan then reads free only near its points (the
+    /// explorer uses 0.5 m for that reason).
     double free_sample_spacing_m = 1.5;
     bool free_space_from_no_return = true; ///< use no-return beams as free space up to max_range_m
     FreePointPlacement free_point_placement = FreePointPlacement::kShifted;
@@ -78,10 +79,9 @@ class ScanToTrainingData {
     /// Extra free points just in front of each hit: this many per beam that hit, each at a seeded
     /// distance uniform on [near_hit_free_min_m, near_hit_free_max_m] before the hit (beams no
     /// longer than the distance get none). They come from a stream of their own, so the comb is
-    /// the same with or without them. 0 (the default): none. Measured on the Intel log (random
-    /// held-out points, docs/benchmarks.md): no gain (1 point at 0.1-0.3 m: AUC 0.9819 -> 0.9819,
-    /// 2 points 0.9812, 0.02-0.1 m with 0.15 m hinges 0.9849 -> 0.9836) for 29 % more points: the
-    /// shifted comb already gives a free density uniform along the beam right up to the hit.
+    /// the same with or without them. 0 (the default): none; they gained no held-out accuracy for
+    /// more points (docs/benchmarks.md, "Mapping"): the shifted comb already gives a free density
+    /// uniform along the beam right up to the hit.
     int near_hit_free_points = 0;
     double near_hit_free_min_m = 0.1;      ///< nearest to the hit, m (> 0)
     double near_hit_free_max_m = 0.3;      ///< farthest from the hit, m (>= near_hit_free_min_m)
