@@ -78,6 +78,8 @@ RecoveryPlanner::Config recoveryConfig(const Explorer::Config& c) {
   o.recovery_radius_m = c.recovery_radius_m;
   o.approach_min_gain_m = c.approach_min_gain_m;
   o.max_recoveries = c.max_recoveries;
+  // Two cells, and beyond the follower's goal tolerance: a shorter move would end at once.
+  o.min_move_m = std::max(2.0 * c.map.map.resolution_m, c.follower.goal_tolerance_m + c.map.map.resolution_m);
   return o;
 }
 StallWatch::Config stallConfig(const Explorer::Config& c) {

@@ -13,8 +13,10 @@ namespace {
 
 // A mark's key: its cell (of side cell_m), geometry/cell_key.h.
 std::int64_t markKey(const Point2& p, double cell_m) {
-  const auto cx = static_cast<std::int32_t>(std::floor(p.x_m / cell_m));
-  const auto cy = static_cast<std::int32_t>(std::floor(p.y_m / cell_m));
+  // Through int64, as before the shared packing (the low 32 bits are the key's): no undefined
+  // double-to-int32 conversion for a point beyond 2^31 cells.
+  const auto cx = static_cast<std::int32_t>(static_cast<std::int64_t>(std::floor(p.x_m / cell_m)));
+  const auto cy = static_cast<std::int32_t>(static_cast<std::int64_t>(std::floor(p.y_m / cell_m)));
   return static_cast<std::int64_t>(packCellKey(cx, cy));
 }
 Point2 markCentre(std::int64_t key, double cell_m) {

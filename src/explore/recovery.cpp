@@ -41,6 +41,9 @@ void RecoveryPlanner::Config::validate() const {
   requirePositive("Explorer::Config::recovery_radius_m", recovery_radius_m);
   requireField(max_recoveries >= 1, "Explorer::Config::max_recoveries", ">= 1", max_recoveries);
   requirePositive("Explorer::Config::approach_min_gain_m", approach_min_gain_m);
+  requirePositive("RecoveryPlanner::Config::min_move_m", min_move_m);
+  requireField(recovery_radius_m > min_move_m, "Explorer::Config::recovery_radius_m",
+               "> the least recovery move (two map cells, or the follower's goal tolerance plus one)", recovery_radius_m);
 }
 
 RecoveryPlanner::RecoveryPlanner(const Config& config) : config_((config.validate(), config)) {}
@@ -61,7 +64,7 @@ RecoveryPlanner::Decision RecoveryPlanner::decide(const PlanningContext& context
   }
   if (!has_start || blocked || unreachable_frontiers) {
     if (left) {
-      if (std::optional<Plan> rec = recoveryPlan(context, config_.recovery_radius_m)) {
+      if (std::optional<Plan> rec = recoveryPlan(context, config_.recovery_radius_m, config_.min_move_m)) {
         ++in_a_row_;
         out.action = Action::kRecovery;
         out.plan = std::move(rec);
@@ -80,7 +83,7 @@ RecoveryPlanner::Decision RecoveryPlanner::decide(const PlanningContext& context
   return out;
 }
 
-std::optional<Plan> RecoveryPlanner::recoveryPlan(const PlanningContext& context, double radius_m) {
+std::optional<Plan> RecoveryPlanner::recoveryPlan(const PlanningContext& context, double radius_m, double min_move_m) {
   const MapView& v = context.view();
   const GridGeometry& g = v.geometry();
   const cv::Mat cspace = fitMask(v.blockedMask(), v.config().safetyRadiusM());
@@ -94,7 +97,7 @@ std::optional<Plan> RecoveryPlanner::recoveryPlan(const PlanningContext& context
       const int x = cx + dx, y = cy + dy;
       if (!g.contains(x, y) || !cspace.at<std::uint8_t>(y, x)) continue;
       const Point2 c = g.cellCentre(x, y);
-      if (distance(c, p) > radius_m || distance(c, p) < kMinRecoveryMoveCells * g.resolution_m) continue;
+      if (distance(c, p) > radius_m || distance(c, p) < min_move_m) continue;
       const double clear = v.distanceField().at<float>(y, x) - 0.1 * distance(c, p);
       if (clear > best && clearLine(v, p, c)) {
         best = clear;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/explore/frontiers.h"
@@ -17,6 +18,7 @@ namespace he = hilbert_explorer;
 namespace {
 
 struct Room : ::testing::Test, he::explore_test::ScannedRoom {
+  static constexpr double kLeastMoveM = 0.2;  // RecoveryPlanner::Config's default
   he::FrontierSet none;  // no frontiers: the room is explored
   he::GoalBlacklist blacklist;
   he::PathSearchConfig paths;
@@ -29,7 +31,7 @@ struct Room : ::testing::Test, he::explore_test::ScannedRoom {
 TEST_F(Room, ARobotInAWallsMarginMovesToClearerSpace) {
   const he::Pose2 robot{4.5, 4.65, 0.0};  // 0.35 m from the north wall: inside the 0.3 m disc's band
   ASSERT_FALSE(view.isSafe(robot.position()));
-  const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0);
+  const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0, kLeastMoveM);
   ASSERT_TRUE(plan.has_value());
   EXPECT_EQ(plan->mode, he::PlanMode::kRecovery);
   ASSERT_EQ(plan->path.size(), 2u);
@@ -43,19 +45,27 @@ TEST_F(Room, ARobotInAWallsMarginMovesToClearerSpace) {
 // and the run of recoveries would be used up standing still). At the room's middle, the clearest
 // cell is the robot's own; from anywhere in the room, every target is two cells away or more.
 TEST_F(Room, ARecoveryMoveNeverEndsWhereItStarts) {
-  const double least_m = he::RecoveryPlanner::kMinRecoveryMoveCells * view.geometry().resolution_m;
+  const double least_m = kLeastMoveM;
   for (double x = 1.0; x <= 8.0; x += 0.35) {
     for (double y = 1.4; y <= 4.6; y += 0.3) {
       const he::Pose2 robot{x, y, 0.0};
-      const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0);
+      const auto plan = he::RecoveryPlanner::recoveryPlan(at(robot, none), 1.0, kLeastMoveM);
       if (!plan) continue;
       const he::Point2 target = plan->path.back();
       EXPECT_GE(std::hypot(target.x_m - x, target.y_m - y), least_m - 1e-9) << x << ", " << y;
     }
   }
-  const auto middle = he::RecoveryPlanner::recoveryPlan(at({4.55, 3.05, 0.0}, none), 1.0);
+  const auto middle = he::RecoveryPlanner::recoveryPlan(at({4.55, 3.05, 0.0}, none), 1.0, kLeastMoveM);
   ASSERT_TRUE(middle.has_value());
   EXPECT_GE(std::hypot(middle->path.back().x_m - 4.55, middle->path.back().y_m - 3.05), least_m - 1e-9);
+}
+
+TEST(RecoveryConfig, TheRadiusMustReachBeyondTheLeastMove) {
+  he::RecoveryPlanner::Config c;
+  c.recovery_radius_m = c.min_move_m;
+  EXPECT_THROW(he::RecoveryPlanner{c}, std::invalid_argument);
+  c.recovery_radius_m = 2.0 * c.min_move_m;
+  EXPECT_NO_THROW(he::RecoveryPlanner{c});
 }
 
 TEST_F(Room, RecoveriesInARowAreBoundedThenTheExplorerIsStuck) {
@@ -129,7 +139,7 @@ TEST(RecoveryPlan, NeverLeadsThroughTheWallBesideTheRobot) {
   he::FrontierSet none;
   he::GoalBlacklist blacklist;
   const he::PlanningContext ctx(view, none, robot, 0.0, he::PathSearchConfig(), blacklist, nullptr, 0.0, false);
-  const auto plan = he::RecoveryPlanner::recoveryPlan(ctx, 1.0);
+  const auto plan = he::RecoveryPlanner::recoveryPlan(ctx, 1.0, he::RecoveryPlanner::Config().min_move_m);
   ASSERT_TRUE(plan.has_value());
   const he::Point2 target = plan->path.back();
   EXPECT_LT(target.x_m, 4.4) << "the target (" << target.x_m << ", " << target.y_m << ") lies behind the wall";

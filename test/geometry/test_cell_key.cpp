@@ -1,13 +1,13 @@
 // Cell keys (geometry/cell_key.h): a property test that every pair comes back from its key,
-// negative and extreme coordinates included, and that neighbouring pairs get different keys.
+// negative and extreme coordinates included, and known answers; SplitMix64's known answers.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <limits>
-#include <unordered_set>
 
 #include "hilbert_explorer/geometry/cell_key.h"
 #include "hilbert_explorer/planning/rng.h"
+#include "hilbert_explorer/splitmix64.h"
 
 namespace he = hilbert_explorer;
 
@@ -30,10 +30,19 @@ TEST(CellKey, EveryPairComesBackFromItsKey) {
   }
 }
 
-TEST(CellKey, NeighboursAroundTheOriginHaveDistinctKeys) {
-  std::unordered_set<std::uint64_t> keys;
-  for (std::int32_t x = -20; x <= 20; ++x) {
-    for (std::int32_t y = -20; y <= 20; ++y) keys.insert(he::packCellKey(x, y));
-  }
-  EXPECT_EQ(keys.size(), 41u * 41u);
+// Known answers: x in the high word, y in the low, two's complement (the layout the block index
+// and the obstacle marks had before they shared this packing).
+TEST(CellKey, KnownAnswers) {
+  EXPECT_EQ(he::packCellKey(-1, 2), 0xffffffff00000002ull);
+  EXPECT_EQ(he::packCellKey(3, -1), 0x00000003ffffffffull);
+  EXPECT_EQ(he::packCellKey(0, 0), 0u);
+}
+
+// SplitMix64 from state 0 (the reference sequence of Steele, Lea & Flood's generator), and
+// Rng's seeding through it: the shared mixer is the one both had.
+TEST(SplitMix64, KnownAnswers) {
+  std::uint64_t state = 0;
+  EXPECT_EQ(he::splitMix64(state), 0xe220a8397b1dcdafull);
+  EXPECT_EQ(he::splitMix64(state), 0x6e789e6aa1b965f4ull);
+  EXPECT_EQ(state, 2u * 0x9e3779b97f4a7c15ull);
 }

@@ -255,7 +255,7 @@ class Explorer {
     std::size_t scans_received = 0;
     std::size_t scans_integrated = 0;
     std::size_t safety_stops = 0;        ///< steps the safety governor slowed, turned or stopped the robot
-    std::size_t hit_stops = 0;           ///< of those, for a raw laser hit (safety_governor.h)
+    std::size_t hit_stops = 0;           ///< of those, for a raw laser hit (safety_governor.h; steered steps included)
     std::size_t recoveries = 0;          ///< approach and recovery moves (recovery.h)
     std::size_t approaches = 0;          ///< of those, approach moves
     std::size_t stalls = 0;              ///< commands held without motion (stall_watch.h)

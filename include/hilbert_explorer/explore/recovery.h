@@ -39,6 +39,10 @@ class RecoveryPlanner {
     double recovery_radius_m = 1.0;   ///< > 0
     double approach_min_gain_m = 0.3; ///< > 0
     int max_recoveries = 10;          ///< >= 1: in a row, before the explorer stops
+    /// > 0, < recovery_radius_m: the least recovery move. A move shorter than the path follower's
+    /// goal tolerance ends at once (recoveryPlan); the explorer sets two map cells, and more when
+    /// the follower's tolerance is wider.
+    double min_move_m = 0.2;
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;
   };
@@ -71,19 +75,17 @@ class RecoveryPlanner {
     if (++back_outs_ <= kMaxBackOutRuns) in_a_row_ = 0;
   }
   static constexpr int kMaxBackOutRuns = 3;
-  /// The least recovery move, in cells of the view.
-  static constexpr double kMinRecoveryMoveCells = 2.0;
   /// Whether a back-out would still start a fresh run of recoveries.
   bool backOutsLeft() const { return back_outs_ < kMaxBackOutRuns; }
 
   /// Straight to the clearest configuration-space cell within `radius_m` of the robot (the
   /// distance field minus a tenth of the distance to it) that the straight line reaches clear
-  /// (file comment), at least kMinRecoveryMoveCells cells away; none when no such cell exists.
+  /// (file comment), at least `min_move_m` away; none when no such cell exists.
   /// (A move to the robot's own or next cell ends at once, within the follower's goal tolerance:
   /// the ten recoveries went by in a third of a second standing still, and the explorer stopped
   /// while the hit marks that had closed its way, which live seconds, still stood.)
   /// O((radius / resolution)^2) plus one dilation of the view.
-  static std::optional<Plan> recoveryPlan(const PlanningContext& context, double radius_m);
+  static std::optional<Plan> recoveryPlan(const PlanningContext& context, double radius_m, double min_move_m);
   /// The path to the reachable cell nearest to a frontier cell that is not blacklisted, when it is
   /// at least `min_gain_m` nearer to one than the robot is; ties go to the shorter path.
   static std::optional<Plan> approachPlan(const PlanningContext& context, double min_gain_m);

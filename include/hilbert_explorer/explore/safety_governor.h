@@ -83,7 +83,8 @@ class SafetyGovernor {
   Verdict govern(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
   /// For a command `govern` stopped for a hit or a contact: the arc nearest to it (the least
   /// change of turn, at its speed before half of it; between two equal changes, the one that ends
-  /// farther from the nearest kept hit) that the view, the contacts and the hits all allow.
+  /// farther from the nearest kept hit or contact) that the view, the contacts and the hits all
+  /// allow; turns are clamped to max_angular_speed_radps.
   /// Nothing when none is (file comment). O(16 x hits x 5).
   std::optional<VelocityCommand> deflected(const Pose2& pose, const VelocityCommand& cmd, const MapView& view) const;
   /// The kept hits in the open that the arc (v, omega) from `pose` brings within the disc plus
@@ -97,11 +98,11 @@ class SafetyGovernor {
   Config config_;
   std::vector<Point2> hits_, previous_hits_;  ///< in the open, of the newest scan and the one before
   std::vector<Point2> contacts_, previous_contacts_;  ///< next to known walls, the same two scans
-  /// Of `hits`, those the arc brings within `reach_m` of the disc's centre, nearer than now.
   /// Whether the arc (v, omega) from `pose` passes every check of `govern` (`inside`: the disc
   /// overlaps blocked view cells now, at clearance `clear_now_m`).
   bool arcClear(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
                 double clear_now_m) const;
+  /// Of `hits`, those the arc brings within `reach_m` of the disc's centre, nearer than now.
   std::vector<Point2> inTheWay(const std::vector<Point2>* const (&hits)[2], const Pose2& pose, double v_mps, double omega_radps,
                                double reach_m, bool first_only) const;
 };
