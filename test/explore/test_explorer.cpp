@@ -190,6 +190,38 @@ TEST_P(WillowWithNoise, TheStartHallDoesNotTrapTheRobot) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, WillowWithNoise, ::testing::Values(1, 3));
 
+// Pareto-MCTS, the same start and noise: the way out of the start hall is a 0.8 m gap between two
+// specks the map holds. Stopped there by the specks' noisy hits, it marked them, the marks closed
+// the gap, and it gave the goals beyond up one by one: "no_frontiers" at 10.6 % (seed 3 at
+// b23a15d, seed 1 with the hits beside a speck's cell counted as open). Out of the hall, the
+// first 400 s see more than that.
+class ParetoWillowWithNoise : public ::testing::TestWithParam<int> {};
+
+TEST_P(ParetoWillowWithNoise, LeavesTheStartHall) {
+#ifdef HE_UNDER_SANITIZER
+  if (GetParam() != 3) GTEST_SKIP() << "seed 3 only under the sanitizers";
+#endif
+  HE_SKIP_UNLESS_SHARED_DATA(kWillowPath);
+  const auto world = willow(kWillowPath);
+  he::MissionConfig c;
+  c.planner = "pareto-mcts";
+  c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same tree on any machine
+  c.seed = static_cast<std::uint64_t>(GetParam());
+  c.start = he::Pose2{20.0, 30.0, 0.0};
+  c.max_time_s = 400.0;
+  c.sim.scanner.range_noise_stddev_m = 0.03;
+  c.sim.scanner.dropout_probability = 0.05;
+  constexpr double kTrappedCoverage = 0.106;  // what the trapped runs ended at
+  constexpr double kLeastCoverage = 0.13;
+  static_assert(kLeastCoverage > kTrappedCoverage);
+  const he::MissionResult r = he::Mission(world, c).run();
+  EXPECT_EQ(r.stop_reason, "max_time") << "coverage " << r.final_coverage;
+  EXPECT_GT(r.final_coverage, kLeastCoverage);
+  EXPECT_EQ(r.collisions, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, ParetoWillowWithNoise, ::testing::Values(1, 3));
+
 }  // namespace
 
 // A robot that does not move although it is told to (a bumper, a wheel against something no
