@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/control/unicycle.h"
@@ -167,21 +169,28 @@ TEST(Explorer, SpecksTheMapSmoothsAwayAreNotDrivenInto) {
 // must still be exploring at 240 s, without a collision. Under the sanitizers seed 3 only.
 class WillowWithNoise : public ::testing::TestWithParam<int> {};
 
+// A mission on willow from the start hall (20, 30) with 0.03 m range noise and 5 % dropout, the
+// plans' wall-clock cap off (the same tree on any machine), for `max_time_s`.
+he::MissionResult willowWithNoise(const std::shared_ptr<const he::GroundTruthGrid>& world, const std::string& planner,
+                                  int seed, double max_time_s) {
+  he::MissionConfig c;
+  c.planner = planner;
+  c.planners.mcts.max_plan_s = 0.0;
+  c.seed = static_cast<std::uint64_t>(seed);
+  c.start = he::Pose2{20.0, 30.0, 0.0};
+  c.max_time_s = max_time_s;
+  c.sim.scanner.range_noise_stddev_m = 0.03;
+  c.sim.scanner.dropout_probability = 0.05;
+  return he::Mission(world, c).run();
+}
+
 TEST_P(WillowWithNoise, TheStartHallDoesNotTrapTheRobot) {
 #ifdef HE_UNDER_SANITIZER
   if (GetParam() != 3) GTEST_SKIP() << "seed 3 only under the sanitizers";
 #endif
   HE_SKIP_UNLESS_SHARED_DATA(kWillowPath);
-  const auto world = willow(kWillowPath);
-  he::MissionConfig c;
-  c.planner = "nearest-frontier";
-  c.seed = static_cast<std::uint64_t>(GetParam());
-  c.start = he::Pose2{20.0, 30.0, 0.0};
-  c.max_time_s = 240.0;
-  c.sim.scanner.range_noise_stddev_m = 0.03;
-  c.sim.scanner.dropout_probability = 0.05;
   constexpr double kLeastPathM = 80.0;  // the trapped runs stopped after 65.0 and 68.5 m
-  const he::MissionResult r = he::Mission(world, c).run();
+  const he::MissionResult r = willowWithNoise(willow(kWillowPath), "nearest-frontier", GetParam(), 240.0);
   EXPECT_EQ(r.stop_reason, "max_time") << "coverage " << r.final_coverage << ", path " << r.path_m << " m";
   EXPECT_GT(r.path_m, kLeastPathM);
   EXPECT_EQ(r.collisions, 0u);
@@ -202,19 +211,10 @@ TEST_P(ParetoWillowWithNoise, LeavesTheStartHall) {
   if (GetParam() != 3) GTEST_SKIP() << "seed 3 only under the sanitizers";
 #endif
   HE_SKIP_UNLESS_SHARED_DATA(kWillowPath);
-  const auto world = willow(kWillowPath);
-  he::MissionConfig c;
-  c.planner = "pareto-mcts";
-  c.planners.mcts.max_plan_s = 0.0;  // no wall-clock cap: the same tree on any machine
-  c.seed = static_cast<std::uint64_t>(GetParam());
-  c.start = he::Pose2{20.0, 30.0, 0.0};
-  c.max_time_s = 400.0;
-  c.sim.scanner.range_noise_stddev_m = 0.03;
-  c.sim.scanner.dropout_probability = 0.05;
   constexpr double kTrappedCoverage = 0.106;  // what the trapped runs ended at
   constexpr double kLeastCoverage = 0.13;
   static_assert(kLeastCoverage > kTrappedCoverage);
-  const he::MissionResult r = he::Mission(world, c).run();
+  const he::MissionResult r = willowWithNoise(willow(kWillowPath), "pareto-mcts", GetParam(), 400.0);
   EXPECT_EQ(r.stop_reason, "max_time") << "coverage " << r.final_coverage;
   EXPECT_GT(r.final_coverage, kLeastCoverage);
   EXPECT_EQ(r.collisions, 0u);
