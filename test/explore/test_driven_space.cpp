@@ -152,7 +152,7 @@ TEST_F(NarrowDoor, SomethingOccupiedInTheDoorwayClosesItAgain) {
 // The safety governor holds the way the robot came as the path search does: towards the door,
 // whose bands the robot's disc overlaps there, the command passes untouched on the driven cells
 // and is slowed or stopped without them (a path the governor would not follow is a stuck robot:
-// willow with noise, nearest frontier seeds 1 and 2, 101 back-outs, "no_frontiers" at 73.5 %).
+// willow with noise, nearest frontier seed 2: 101 back-outs, "no_frontiers" at 73.5 %).
 TEST_F(NarrowDoor, TheGovernorLetsTheRobotDriveTheWayItCame) {
   driveThrough();
   const he::MapView with(map.map(), nullptr, he::MapViewConfig(), 1.0, {}, nullptr, &driven);
