@@ -32,6 +32,15 @@ struct Point2 {
   double y_m = 0.0;
 };
 
+/// Point algebra (a point is also the vector from the origin to it). O(1).
+inline Point2 operator+(const Point2& a, const Point2& b) { return {a.x_m + b.x_m, a.y_m + b.y_m}; }
+inline Point2 operator-(const Point2& a, const Point2& b) { return {a.x_m - b.x_m, a.y_m - b.y_m}; }
+inline Point2 operator*(double s, const Point2& p) { return {s * p.x_m, s * p.y_m}; }
+/// Length of the vector `p`, metres (std::hypot: no overflow for large coordinates).
+inline double norm(const Point2& p) { return std::hypot(p.x_m, p.y_m); }
+/// Euclidean distance between two points, metres; the same as norm(a - b), to the bit.
+inline double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+
 /// A planar rigid transform / pose: position in metres and heading in radians.
 struct Pose2 {
   double x_m = 0.0;

@@ -11,7 +11,7 @@ DrivenSpace::DrivenSpace(double resolution_m, int block_size_cells) : cells_(res
 
 void DrivenSpace::add(const Point2& from, const Point2& to) {
   if (!std::isfinite(to.x_m) || !std::isfinite(to.y_m)) return;
-  const double len = std::hypot(to.x_m - from.x_m, to.y_m - from.y_m);
+  const double len = distance(to, from);
   if (!(len <= kMaxStepM)) {  // also a non-finite `from`
     cells_.set(to);
     return;

@@ -48,7 +48,7 @@ bool frontierNear(const PlanningContext& context, const Point2& p, double radius
       const int x = cx + dx, y = cy + dy;
       if (!g.contains(x, y) || labels.at<int>(y, x) < 0) continue;
       const Point2 c = g.cellCentre(x, y);
-      if (std::hypot(c.x_m - p.x_m, c.y_m - p.y_m) <= radius_m) return true;
+      if (distance(c, p) <= radius_m) return true;
     }
   }
   return false;
@@ -81,7 +81,7 @@ std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, c
         double d = std::numeric_limits<double>::infinity();
         for (const std::int32_t c : f.cells) {
           const Point2 p = g.cellCentre(c % g.size_x, c / g.size_x);
-          d = std::min(d, std::hypot(p.x_m - robot.x_m, p.y_m - robot.y_m));
+          d = std::min(d, distance(p, robot));
         }
         score = scoring.potential_scale * d - scoring.gain_scale * f.size_m;
         break;

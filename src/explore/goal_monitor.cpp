@@ -7,10 +7,6 @@
 #include "hilbert_explorer/config_check.h"
 
 namespace hilbert_explorer {
-namespace {
-double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
-}  // namespace
-
 void GoalMonitor::Config::validate() const {
   requirePositive("Explorer::Config::progress_timeout_s", progress_timeout_s);
   requirePositive("Explorer::Config::progress_min_m", progress_min_m);

@@ -51,7 +51,7 @@ PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearc
       const int x = sx + dx, y = sy + dy;
       if (!g.contains(x, y) || !cs[g.index(x, y)]) continue;
       const Point2 c = g.cellCentre(x, y);
-      const double d = std::hypot(c.x_m - start.x_m, c.y_m - start.y_m);
+      const double d = distance(c, start);
       if (d <= config_.start_search_radius_m && d < best) {
         best = d;
         start_cell_ = static_cast<std::int32_t>(g.index(x, y));

@@ -11,7 +11,6 @@
 
 namespace hilbert_explorer {
 namespace {
-double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 
 // Whether the straight move from `from` to `to` crosses only free cells of the view (sampled every
 // half cell): a recovery move leads out of a tight spot, never through the wall beside it into

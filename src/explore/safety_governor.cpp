@@ -11,7 +11,6 @@
 
 namespace hilbert_explorer {
 namespace {
-double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 // The view's check: the disc in known-free space, or a cell of the way the robot came where its
 // disc overlaps no occupied cell (MapView::isDrivenPassable): the path search plans through those,
 // and a governor that held them unsafe would stop the robot on every such path.

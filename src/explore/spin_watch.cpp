@@ -6,10 +6,6 @@
 #include "hilbert_explorer/config_check.h"
 
 namespace hilbert_explorer {
-namespace {
-double distance(const Point2& a, const Point2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
-}  // namespace
-
 void SpinWatch::Config::validate() const {
   requireField(timeout_s >= 0.0 && std::isfinite(timeout_s), "Explorer::Config::spin_timeout_s", ">= 0 and finite", timeout_s);
   requirePositive("Explorer::Config::spin_max_motion_m", max_motion_m);
