@@ -41,6 +41,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fcl REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(HilbertExplorerOpenCV)
 
 # ---- the library ---------------------------------------------------------------------------------
@@ -54,7 +55,7 @@ target_include_directories(hilbert_explorer PUBLIC
 # octomap's CMake config gives variables, not targets.
 target_include_directories(hilbert_explorer SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(hilbert_explorer
-  PUBLIC Eigen3::Eigen hilbert_explorer_deps::opencv
+  PUBLIC Eigen3::Eigen hilbert_explorer_deps::opencv nlohmann_json::nlohmann_json
   PRIVATE ${OCTOMAP_LIBRARIES} yaml-cpp fcl)
 he_set_warnings(hilbert_explorer)
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS HE_VERSION_STRING="${PROJECT_VERSION}")
@@ -63,7 +64,6 @@ add_subdirectory(src)
 # ---- apps, tests, benchmarks -----------------------------------------------------------------------
 if(HE_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
   add_subdirectory(apps)
 endif()
 if(HE_BUILD_TESTS)

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hilbert_explorer/explore/config_keys.h"
 #include "hilbert_explorer/explore/planners.h"
+#include "hilbert_explorer/mission/config_keys.h"
 
 namespace hilbert_explorer {
 

@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hilbert_explorer/explore/mission.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace hilbert_explorer {
 
@@ -25,7 +25,7 @@ class MissionOptions {
     kMission = 1u << 1,   ///< --planner --seed --start (one mission's; hilbert-bench has its own lists)
     kMaxSteps = 1u << 2,  ///< --max-steps
     kLaser = 1u << 3,     ///< --noise --dropout
-    kFaults = 1u << 4,    ///< --nan-ranges ... --obstacle-size (explore/faults.h)
+    kFaults = 1u << 4,    ///< --nan-ranges ... --obstacle-size (mission/faults.h)
     kAll = kRun | kMission | kMaxSteps | kLaser | kFaults,
   };
 

@@ -21,16 +21,18 @@
 
 #include <opencv2/core.hpp>
 
-#include "hilbert_explorer/explore/config_keys.h"
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/image_file.h"
 #include "hilbert_explorer/io/map_list.h"
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/config_keys.h"
+#include "hilbert_explorer/mission/mission.h"
+#include "hilbert_explorer/mission/report.h"
+#include "hilbert_explorer/stats.h"
 #include "hilbert_explorer/version.h"
+#include "hilbert_explorer/viz/coverage_plot.h"
 #include "mission_options.h"
-#include "mission_report.h"
 
 namespace he = hilbert_explorer;
 namespace fs = std::filesystem;
@@ -116,8 +118,7 @@ std::vector<he::CoverageCurve> medianCurves(const std::map<std::string, std::vec
         }
         at.push_back(cov);
       }
-      std::nth_element(at.begin(), at.begin() + static_cast<std::ptrdiff_t>(at.size() / 2), at.end());
-      c.points.emplace_back(d, at[at.size() / 2]);
+      c.points.emplace_back(d, he::quantile(std::move(at), 0.5));
     }
     curves.push_back(std::move(c));
   }

@@ -17,19 +17,19 @@
 #include <string>
 #include <vector>
 
-#include "hilbert_explorer/explore/config_keys.h"
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/animated_png.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/image_file.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
+#include "hilbert_explorer/mission/config_keys.h"
+#include "hilbert_explorer/mission/mission.h"
+#include "hilbert_explorer/mission/report.h"
 #include "hilbert_explorer/version.h"
 #include "hilbert_explorer/viz/exploration_figure.h"
 #include "hilbert_explorer/viz/map_pictures.h"
 #include "mission_options.h"
-#include "mission_report.h"
 
 namespace he = hilbert_explorer;
 namespace fs = std::filesystem;

@@ -27,11 +27,12 @@
 #include <string>
 #include <vector>
 
-#include "hilbert_explorer/explore/config_keys.h"
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/config_keys.h"
+#include "hilbert_explorer/mission/mission.h"
+#include "hilbert_explorer/stats.h"
 #include "hilbert_explorer/version.h"
 #include "mission_options.h"
 
@@ -87,14 +88,8 @@ struct RoundRow {
 // stop request, and a soak that ran out of time should still write what it measured.
 struct OutOfTime {};
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  const double hi = v[mid];
-  if (v.size() % 2 == 1) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-}
+// The interpolated median (stats.h, as every summary), 0 before the first cycle (valid JSON).
+double median(std::vector<double> v) { return he::quantileOr(std::move(v), 0.5, 0.0); }
 
 // Medians over the cycles whose cumulative scan count lies in (lo, hi] of all scans.
 nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {

@@ -19,4 +19,10 @@ inline double quantile(std::vector<double> values, double q) {
   return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
+/// quantile(), or `if_empty` for an empty vector: for reports that must stay valid JSON, which
+/// has no NaN (a timing list before the first cycle).
+inline double quantileOr(std::vector<double> values, double q, double if_empty) {
+  return values.empty() ? if_empty : quantile(std::move(values), q);
+}
+
 }  // namespace hilbert_explorer

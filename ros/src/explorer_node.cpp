@@ -32,7 +32,7 @@ std::chrono::steady_clock::duration periodOf(double hz) {
 
 // The library's quantile (stats.h: interpolated, as summary.json's), 0 when nothing was timed
 // (the report stays valid JSON).
-double quantile(const std::vector<double>& v, double q) { return v.empty() ? 0.0 : hilbert_explorer::quantile(v, q); }
+double quantile(const std::vector<double>& v, double q) { return hilbert_explorer::quantileOr(v, q, 0.0); }
 
 // Why a scan message cannot be used, or "" when it can.
 std::string invalidReason(const sensor_msgs::LaserScan& m) {

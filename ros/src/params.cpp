@@ -8,7 +8,7 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include "hilbert_explorer/config_check.h"
-#include "hilbert_explorer/explore/config_keys.h"
+#include "hilbert_explorer/mission/config_keys.h"
 
 namespace hilbert_explorer_ros {
 namespace {

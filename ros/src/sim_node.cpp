@@ -1,7 +1,6 @@
 #include "hilbert_explorer_ros/sim_node.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
@@ -11,6 +10,7 @@
 #include <std_msgs/Header.h>
 
 #include "hilbert_explorer/io/atomic_file.h"
+#include "hilbert_explorer/mission/report.h"
 #include "hilbert_explorer_ros/conversions.h"
 
 namespace hilbert_explorer_ros {
@@ -40,14 +40,6 @@ geometry_msgs::TransformStamped stamped(const he::Pose2& pose, const std::string
   t.child_frame_id = child;
   t.transform = transformFromPose(pose);
   return t;
-}
-
-std::string jsonNumber(const std::optional<double>& v) {
-  if (!v) return "null";
-  std::ostringstream os;
-  os.precision(8);
-  os << *v;
-  return os.str();
 }
 
 }  // namespace
@@ -187,16 +179,7 @@ void SimNode::publishState(bool with_scan, const std::optional<he::LaserScan>& s
     step_published_at_ = step_resent_at_ = ros::WallTime::now();
   }
 
-  const double c = sim_.coverageFraction();
-  const auto mark = [&](double level, std::optional<double>& path, std::optional<double>& time) {
-    if (!path && c >= level) {
-      path = sim_.pathLengthM();
-      time = sim_.timeS();
-    }
-  };
-  mark(0.90, path_m_90_, time_s_90_);
-  mark(0.95, path_m_95_, time_s_95_);
-  mark(0.99, path_m_99_, time_s_99_);
+  milestones_.observe(sim_.coverageFraction(), sim_.pathLengthM(), sim_.timeS());
   if (sim_.timeS() >= next_coverage_s_) {
     publishCoverage(stamp);
     next_coverage_s_ = sim_.timeS() + 1.0 / config_.coverage_rate_hz;
@@ -218,19 +201,22 @@ void SimNode::publishCoverage(const ros::Time&) {
 }
 
 void SimNode::writeSummary() const {
-  std::ostringstream os;
-  os.precision(8);
-  os << "{\n  \"map\": \"" << config_.map_path << "\",\n  \"seed\": " << config_.mission.seed
-     << ",\n  \"time_s\": " << sim_.timeS() << ",\n  \"coverage\": " << sim_.coverageFraction()
-     << ",\n  \"path_m\": " << sim_.pathLengthM() << ",\n  \"collisions\": " << sim_.collisionCount()
-     << ",\n  \"scans\": " << sim_.scanCount() << ",\n  \"explorable_m2\": " << sim_.explorableArea().explorable_area_m2
-     << ",\n  \"path_m_90\": " << jsonNumber(path_m_90_) << ",\n  \"path_m_95\": " << jsonNumber(path_m_95_)
-     << ",\n  \"path_m_99\": " << jsonNumber(path_m_99_) << ",\n  \"time_s_90\": " << jsonNumber(time_s_90_)
-     << ",\n  \"time_s_95\": " << jsonNumber(time_s_95_) << ",\n  \"time_s_99\": " << jsonNumber(time_s_99_)
-     << ",\n  \"steps\": " << sim_.steps() << ",\n  \"lockstep_resends\": " << lockstep_resends_
-     << ",\n  \"lockstep_timeouts\": " << lockstep_timeouts_ << ",\n  \"lockstep_stray_answers\": " << lockstep_stray_answers_
-     << ",\n  \"wall_time_s\": " << (ros::WallTime::now() - created_).toSec() << "\n}\n";
-  hilbert_explorer::writeFileAtomic(config_.summary_path, os.str());
+  nlohmann::json j;
+  j["map"] = config_.map_path;
+  j["seed"] = config_.mission.seed;
+  j["time_s"] = sim_.timeS();
+  j["coverage"] = sim_.coverageFraction();
+  j["path_m"] = sim_.pathLengthM();
+  j["collisions"] = sim_.collisionCount();
+  j["scans"] = sim_.scanCount();
+  j["explorable_m2"] = sim_.explorableArea().explorable_area_m2;
+  he::addMilestones(milestones_, j);
+  j["steps"] = sim_.steps();
+  j["lockstep_resends"] = lockstep_resends_;
+  j["lockstep_timeouts"] = lockstep_timeouts_;
+  j["lockstep_stray_answers"] = lockstep_stray_answers_;
+  j["wall_time_s"] = (ros::WallTime::now() - created_).toSec();
+  he::writeFileAtomic(config_.summary_path, j.dump(2) + "\n");
 }
 
 }  // namespace hilbert_explorer_ros

@@ -9,7 +9,7 @@
 
 #include <ros/ros.h>
 
-#include "hilbert_explorer/explore/config_keys.h"
+#include "hilbert_explorer/mission/config_keys.h"
 #include "hilbert_explorer_ros/params.h"
 
 namespace he = hilbert_explorer;

@@ -16,8 +16,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "hilbert_explorer/explore/config_keys.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
+#include "hilbert_explorer/mission/config_keys.h"
 
 namespace fs = std::filesystem;
 namespace he = hilbert_explorer;

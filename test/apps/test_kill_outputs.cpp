@@ -25,10 +25,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "hilbert_explorer/explore/config_keys.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
 #include "hilbert_explorer/mapping/sparse_bhm.h"
+#include "hilbert_explorer/mission/config_keys.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;

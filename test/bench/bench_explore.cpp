@@ -16,8 +16,8 @@
 #include <string>
 
 #include "hilbert_explorer/explore/footprint_checker.h"
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace he = hilbert_explorer;
 

@@ -31,8 +31,8 @@
 #include <string>
 #include <tuple>
 
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace he = hilbert_explorer;
 

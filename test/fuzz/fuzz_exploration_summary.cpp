@@ -1,4 +1,4 @@
-// Fuzz target: resultRowFromSummary (apps/common/mission_report.h), an exploration summary.json as
+// Fuzz target: resultRowFromSummary (hilbert_explorer/mission/report.h), an exploration summary.json as
 // hilbert-bench --collect reads it back (the JSON text is parsed first; text that is not JSON is
 // what the collector reports as "not valid JSON" and is not the row reader's input).
 //
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "mission_report.h"
+#include "hilbert_explorer/mission/report.h"
 
 namespace he = hilbert_explorer;
 

@@ -1,4 +1,4 @@
-// Fuzz target: loadMissionConfigYamlString (explore/config_keys.h), the YAML settings files of
+// Fuzz target: loadMissionConfigYamlString (mission/config_keys.h), the YAML settings files of
 // hilbert-explore --config, hilbert-bench --config (planner, map, explorer, laser settings).
 //
 // Contract: either the settings load and the config validates, prints (missionConfigYaml) and
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "hilbert_explorer/explore/config_keys.h"
+#include "hilbert_explorer/mission/config_keys.h"
 
 namespace he = hilbert_explorer;
 

@@ -4,7 +4,7 @@
 /// struct with its defaults in-class (the core's structs for everything the core does), and
 /// `read*Config(private_nh)` fills it:
 ///
-/// - Core settings come through the core's settings table (hilbert_explorer/explore/config_keys.h):
+/// - Core settings come through the core's settings table (hilbert_explorer/mission/config_keys.h):
 ///   the dotted name "mcts.iterations" is the private parameter `~mcts/iterations`,
 ///   "planner" is `~planner`, and so on: one name in YAML configs, on the command line
 ///   (hilbert-explore --config) and here. Ints are accepted for numbers; everything else must have
@@ -23,9 +23,9 @@
 
 #include <ros/node_handle.h>
 
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/mapping/fused_map.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace hilbert_explorer_ros {
 

@@ -37,6 +37,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/coverage_milestones.h"
 #include "hilbert_explorer/sim/simulation.h"
 #include "hilbert_explorer_ros/params.h"
 
@@ -77,7 +78,7 @@ class SimNode {
   bool answered_ = true;
   ros::WallTime step_published_at_, step_resent_at_;
   std::size_t lockstep_resends_ = 0, lockstep_timeouts_ = 0, lockstep_stray_answers_ = 0;
-  std::optional<double> path_m_90_, path_m_95_, path_m_99_, time_s_90_, time_s_95_, time_s_99_;
+  hilbert_explorer::CoverageMilestones milestones_;  ///< as a mission records them (coverage_milestones.h)
 };
 
 }  // namespace hilbert_explorer_ros

@@ -1,4 +1,4 @@
-#include "hilbert_explorer/explore/mission.h"
+#include "hilbert_explorer/mission/mission.h"
 
 #include <algorithm>
 #include <chrono>
@@ -156,18 +156,7 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
   const auto sample = [&]() {
     result_.coverage_curve.push_back({sim_.timeS(), sim_.pathLengthM(), sim_.coverageFraction(), mapEntropyNats()});
   };
-  const auto thresholds = [&]() {
-    const double c = sim_.coverageFraction();
-    const auto mark = [&](double level, std::optional<double>& path, std::optional<double>& time) {
-      if (!path && c >= level) {
-        path = sim_.pathLengthM();
-        time = sim_.timeS();
-      }
-    };
-    mark(0.90, result_.path_m_90, result_.time_s_90);
-    mark(0.95, result_.path_m_95, result_.time_s_95);
-    mark(0.99, result_.path_m_99, result_.time_s_99);
-  };
+  const auto thresholds = [&]() { result_.milestones.observe(sim_.coverageFraction(), sim_.pathLengthM(), sim_.timeS()); };
 
   using Clock = std::chrono::steady_clock;
   const auto msSince = [](Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "hilbert_explorer/explore/config_keys.h"
+#include "hilbert_explorer/mission/config_keys.h"
 #include "test_support.h"
 
 namespace he = hilbert_explorer;

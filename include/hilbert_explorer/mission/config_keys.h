@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-#include "hilbert_explorer/explore/mission.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace hilbert_explorer {
 

@@ -1,15 +1,16 @@
 #pragma once
-// Shared by hilbert-explore and hilbert-bench: a mission's summary.json, its CSV files, the
-// results.csv row it contributes (the same key names in both), and the tables and plot of a sweep.
+/// \file report.h
+/// The project's result schema: a mission's summary.json, its CSV files, the results.csv row it
+/// contributes (the same key names in both) and the Markdown table of a sweep. hilbert-explore,
+/// hilbert-bench and hilbert-soak write through it; hilbert-bench --collect reads summaries back.
 #include <nlohmann/json.hpp>
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
-#include "hilbert_explorer/explore/mission.h"
+#include "hilbert_explorer/mission/coverage_milestones.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace hilbert_explorer {
 
@@ -20,6 +21,10 @@ struct MissionInfo {
   double noise_stddev_m = 0.0;
   double dropout_probability = 0.0;
 };
+
+/// The milestones' six keys (path_m_90 ... time_s_99; null where a level was not reached), as
+/// every summary writes them: missions' summary.json and the ROS simulator node's report.
+void addMilestones(const CoverageMilestones& milestones, nlohmann::json& summary);
 
 /// summary.json of one mission (keys shared with results.csv carry the same names).
 nlohmann::json missionSummary(const MissionResult& result, const MissionInfo& info, const MissionConfig& config);
@@ -60,12 +65,5 @@ std::string resultsCsv(const std::vector<ResultRow>& rows);
 /// A Markdown table per planner (one line each): maps reaching 95 %, median path and time to
 /// 90 / 95 / 99 %, collisions, cycle time; grouped by variant.
 std::string markdownTable(const std::vector<ResultRow>& rows);
-
-/// Coverage against distance, one curve per planner (median over runs at each distance), PNG-ready.
-struct CoverageCurve {
-  std::string planner;
-  std::vector<std::pair<double, double>> points;  ///< (path_m, coverage)
-};
-cv::Mat coveragePlot(const std::vector<CoverageCurve>& curves, const std::string& title);
 
 }  // namespace hilbert_explorer

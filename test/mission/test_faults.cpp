@@ -1,4 +1,4 @@
-// Fault injection between the simulator and the explorer (explore/faults.h): the injector does
+// Fault injection between the simulator and the explorer (mission/faults.h): the injector does
 // exactly what its settings say (unit tests on scans and poses), and under every fault a whole
 // mission on the project's rooms map keeps going, never collides, reaches its coverage target and
 // reports counts that match what was injected.
@@ -10,10 +10,10 @@
 #include <memory>
 #include <string>
 
-#include "hilbert_explorer/explore/faults.h"
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/io/map_loader.h"
 #include "hilbert_explorer/mapping/training_data.h"
+#include "hilbert_explorer/mission/faults.h"
+#include "hilbert_explorer/mission/mission.h"
 #include "test_support.h"
 
 namespace he = hilbert_explorer;

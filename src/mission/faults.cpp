@@ -1,4 +1,4 @@
-#include "hilbert_explorer/explore/faults.h"
+#include "hilbert_explorer/mission/faults.h"
 
 #include <algorithm>
 #include <cmath>

@@ -30,8 +30,9 @@
 #include <vector>
 
 #include "hilbert_explorer/explore/explorer.h"
-#include "hilbert_explorer/explore/faults.h"
 #include "hilbert_explorer/explore/planners.h"
+#include "hilbert_explorer/mission/coverage_milestones.h"
+#include "hilbert_explorer/mission/faults.h"
 #include "hilbert_explorer/sim/simulation.h"
 
 namespace hilbert_explorer {
@@ -98,8 +99,7 @@ struct MissionResult {
   std::size_t steps = 0;
   std::size_t scans = 0, scans_integrated = 0;
   /// Path length and time when coverage first reached 90 / 95 / 99 % (unset if never).
-  std::optional<double> path_m_90, path_m_95, path_m_99;
-  std::optional<double> time_s_90, time_s_95, time_s_99;
+  CoverageMilestones milestones;
   std::vector<CoverageSample> coverage_curve;
   std::vector<TrajectorySample> trajectory;
   std::vector<Explorer::CycleStats> cycles;

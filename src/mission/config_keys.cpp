@@ -1,4 +1,4 @@
-#include "hilbert_explorer/explore/config_keys.h"
+#include "hilbert_explorer/mission/config_keys.h"
 
 #include "hilbert_explorer/io/excerpt.h"
 
@@ -98,7 +98,7 @@ std::vector<ConfigKey> makeKeys() {
                       [](MissionConfig& c) -> bool& { return c.sim.scanner.border_is_solid; }));
   k.push_back(dbl("laser.dropout_probability", "beams that return nothing",
                   [](MissionConfig& c) -> double& { return c.sim.scanner.dropout_probability; }));
-  // ---- faults between the simulator and the explorer (explore/faults.h); none by default
+  // ---- faults between the simulator and the explorer (mission/faults.h); none by default
   k.push_back(dbl("faults.nan_fraction", "per beam: NaN or +inf instead of the range, [0, 1]",
                   [](MissionConfig& c) -> double& { return c.faults.nan_fraction; }));
   k.push_back(integer<int>("faults.beam_count_change_every", "every N-th scan has half the beams (0: never)",

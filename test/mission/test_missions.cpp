@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "hilbert_explorer/explore/mission.h"
 #include "hilbert_explorer/explore/planners.h"
 #include "hilbert_explorer/io/map_loader.h"
+#include "hilbert_explorer/mission/mission.h"
 
 namespace he = hilbert_explorer;
 
@@ -45,10 +45,10 @@ TEST_P(EveryPlanner, ExploresTheRoomsMapWithoutACollision) {
   EXPECT_GE(r.final_coverage, kCoverageGoal) << r.stop_reason;
   EXPECT_EQ(r.stop_reason, "coverage_target");
   EXPECT_EQ(r.collisions, 0u);
-  ASSERT_TRUE(r.path_m_90.has_value());
-  ASSERT_TRUE(r.path_m_95.has_value());
-  EXPECT_LE(*r.path_m_90, *r.path_m_95);
-  EXPECT_GT(*r.path_m_95, 1.0);
+  ASSERT_TRUE(r.milestones.path_m_90.has_value());
+  ASSERT_TRUE(r.milestones.path_m_95.has_value());
+  EXPECT_LE(*r.milestones.path_m_90, *r.milestones.path_m_95);
+  EXPECT_GT(*r.milestones.path_m_95, 1.0);
   for (std::size_t i = 1; i < r.coverage_curve.size(); ++i) {
     EXPECT_GE(r.coverage_curve[i].coverage, r.coverage_curve[i - 1].coverage);
     EXPECT_GE(r.coverage_curve[i].path_m, r.coverage_curve[i - 1].path_m);
