@@ -29,6 +29,7 @@
 #include "hilbert_explorer/stats.h"
 #include "hilbert_explorer/version.h"
 #include "hilbert_explorer/viz/map_pictures.h"
+#include "mapping_options.h"
 
 namespace he = hilbert_explorer;
 namespace fs = std::filesystem;
@@ -178,20 +179,7 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--holdout-seed", held_cfg.seed, "seed of the random held-out points")->capture_default_str();
   app.add_option("--map-resolution", cfg.map.resolution_m, "fused-map cell size, m")->capture_default_str();
-  app.add_option("--max-range", cfg.training.max_range_m, "usable beam range, m")->capture_default_str();
-  app.add_option("--free-spacing", cfg.training.free_sample_spacing_m, "one free training point per this much beam, m")
-      ->capture_default_str();
-  app.add_option("--free-points", free_points,
-                 "where a beam's free training points lie: 'shifted' (even comb, random offset per beam) or "
-                 "'stratified' (strata centres)")
-      ->check(CLI::IsMember({"shifted", "stratified"}))
-      ->capture_default_str();
-  app.add_option("--no-return", no_return, "beams beyond --max-range: 'drop' (Intel protocol) or 'free'")
-      ->check(CLI::IsMember({"free", "drop"}))
-      ->capture_default_str();
-  app.add_option("--hinge-spacing", cfg.bhm.hinge_spacing_m, "BHM hinge lattice spacing, m")->capture_default_str();
-  app.add_option("--gamma", cfg.bhm.gamma, "BHM RBF precision, 1/m^2")->capture_default_str();
-  app.add_option("--kernel-cutoff", cfg.bhm.kernel_cutoff, "BHM kernel truncation threshold")->capture_default_str();
+  he::addMappingOptions(app, cfg.bhm, cfg.training, free_points, no_return);
   app.add_option("--octomap-resolution", octomap_res, "OctoMap run in lockstep as the anchor, cell size m")
       ->capture_default_str();
   app.add_flag("!--no-octomap", octomap, "do not run OctoMap alongside");
@@ -208,8 +196,7 @@ int run(int argc, char** argv) {
     std::cout << "hilbert-realtime-bench: SKIPPED: log '" << log_path << "' not found" << std::endl;
     return 0;
   }
-  cfg.training.free_space_from_no_return = no_return == "free";
-  cfg.training.free_point_placement = he::parseFreePointPlacement(free_points);
+  he::applyMappingChoices(free_points, no_return, cfg.bhm, cfg.training);
   cfg.validate();
   std::vector<he::HingeSelectionMode> modes;
   {

@@ -88,6 +88,10 @@ TEST_F(HilbertMapCli, MapsALogAndWritesEveryOutput) {
   EXPECT_GT(summary["training_points"].get<int>(), 1000);
   EXPECT_GT(summary["held_out"]["auc_bhm"].get<double>(), kMinCircleAuc);
   EXPECT_GT(summary["time_per_scan"]["bhm_update"]["median_ms"].get<double>(), 0.0);
+  // The real-time map the run made (not one moved from): its cells and their predictions.
+  EXPECT_GT(summary["realtime_map"]["fused_cells"].get<int>(), 1000);
+  EXPECT_GE(summary["realtime_map"]["fused_cells"].get<int>(), summary["realtime_map"]["fused_cells_predicted"].get<int>());
+  EXPECT_GT(summary["held_out"]["auc_fused_map"].get<double>(), kMinCircleAuc);
   // Query rows: inside free, wall occupied, far away unknown (exactly the prior).
   std::ifstream q(out / "query.csv");
   std::string header, row;

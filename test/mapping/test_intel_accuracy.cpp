@@ -5,15 +5,11 @@
 // here. Skipped without ../shared/data (failing with -DHE_REQUIRE_SHARED_DATA=ON, as in CI).
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "hilbert_explorer/io/carmen_log.h"
-#include "hilbert_explorer/mapping/baselines.h"
-#include "hilbert_explorer/mapping/evaluation.h"
-#include "hilbert_explorer/mapping/realtime_hilbert_map.h"
+#include "hilbert_explorer/mapping/held_out_run.h"
 #include "test_support.h"
 
 namespace he = hilbert_explorer;
@@ -39,56 +35,18 @@ TEST(IntelLog, DefaultSetUpBeatsOctoMapAndLogOddsOnTheRandomPointProtocol) {
   const he::CarmenLog log = he::readCarmenLog(path);
   ASSERT_EQ(log.scans.size(), 910u);
 
-  he::RealTimeHilbertMap::Config cfg;  // defaults everywhere but the log's range protocol
-  cfg.training.max_range_m = kIntelMaxRangeM;
-  cfg.training.free_space_from_no_return = false;
-  he::RealTimeHilbertMap rt(cfg);
-  const he::ScanToTrainingData to_beams(cfg.training);
-  he::OctoMapBaseline octomap(kBaselineResolutionM);
-  std::vector<std::vector<he::UsableBeam>> beams(log.scans.size());
-  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (std::size_t k = 0; k < log.scans.size(); ++k) {
-    beams[k] = to_beams.usableBeams(log.scans[k]);
-    for (const auto& b : beams[k]) {
-      x0 = std::min({x0, b.origin.x_m, b.end.x_m});
-      y0 = std::min({y0, b.origin.y_m, b.end.y_m});
-      x1 = std::max({x1, b.origin.x_m, b.end.x_m});
-      y1 = std::max({y1, b.origin.y_m, b.end.y_m});
-    }
-  }
-  he::LogOddsGrid::Config gc;
-  gc.geometry = {x0 - 1.0, y0 - 1.0, kBaselineResolutionM, static_cast<int>((x1 - x0 + 2.0) / kBaselineResolutionM) + 1,
-                 static_cast<int>((y1 - y0 + 2.0) / kBaselineResolutionM) + 1};
-  he::LogOddsGrid grid(gc);
-
-  const std::vector<bool> held = he::holdoutEveryK(log.scans.size(), kHoldoutEvery);
-  const he::HeldOutPoints to_test;  // random placement, 2 m, seed 1
-  std::vector<he::LabelledPoint> test;
-  int capped = 0;
-  for (std::size_t k = 0; k < log.scans.size(); ++k) {
-    if (held[k]) {
-      const auto t = to_test(beams[k], k);
-      test.insert(test.end(), t.begin(), t.end());
-      continue;
-    }
-    capped += rt.integrate(log.scans[k]).cg_capped;
-    octomap.insert(beams[k]);
-    grid.insert(beams[k]);
-  }
-  EXPECT_EQ(capped, 0) << "CG runs stopped at their iteration cap";
-
-  std::vector<double> s_bhm, s_fused, s_octo, s_grid;
-  std::vector<std::uint8_t> labels;
-  for (const auto& p : test) {
-    s_bhm.push_back(rt.bhm().predict(p.x_m, p.y_m).p_occupied);
-    s_fused.push_back(rt.map().at(p.x_m, p.y_m).p_occupied);
-    s_octo.push_back(octomap.probability(p.x_m, p.y_m));
-    s_grid.push_back(grid.probability(p.x_m, p.y_m));
-    labels.push_back(p.occupied ? 1 : 0);
-  }
-  EXPECT_GT(test.size(), 30000u);
-  const double auc_bhm = he::rocAuc(s_bhm, labels), auc_fused = he::rocAuc(s_fused, labels);
-  const double auc_octo = he::rocAuc(s_octo, labels), auc_grid = he::rocAuc(s_grid, labels);
+  he::HeldOutRunConfig cfg;  // defaults everywhere but the log's range protocol: what hilbert-map runs
+  cfg.map.training.max_range_m = kIntelMaxRangeM;
+  cfg.map.training.free_space_from_no_return = false;
+  cfg.holdout_every = kHoldoutEvery;  // random placement, 2 m, seed 1
+  cfg.baselines = true;
+  cfg.baseline_resolution_m = kBaselineResolutionM;
+  const he::HeldOutRunResult r = he::runHeldOut(log.scans, cfg);
+  EXPECT_EQ(r.cg_capped, 0u) << "CG runs stopped at their iteration cap";
+  EXPECT_GT(r.test_points.size(), 30000u);
+  const double auc_bhm = r.auc_bhm, auc_fused = r.auc_fused;
+  ASSERT_TRUE(r.auc_octomap && r.auc_log_odds);
+  const double auc_octo = *r.auc_octomap, auc_grid = *r.auc_log_odds;
   EXPECT_GE(auc_bhm, kMinBhmAuc);
   EXPECT_GE(auc_fused, kMinFusedAuc);
   EXPECT_GT(auc_bhm, auc_octo);

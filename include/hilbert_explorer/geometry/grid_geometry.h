@@ -80,4 +80,28 @@ struct GridGeometry {
   }
 };
 
+/// The grid of cell size `resolution_m` whose cells cover the box [lo, hi] grown by `margin_m` on
+/// every side, its origin on the lattice of that size (a multiple of resolution_m). Throws
+/// std::invalid_argument for a resolution that is not > 0 or a grid of over 2e8 cells (800 MB per
+/// float layer: far beyond any building), saying how many. O(1).
+inline GridGeometry gridCovering(const Point2& lo, const Point2& hi, double resolution_m, double margin_m) {
+  constexpr double kMaxCells = 2e8;
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw std::invalid_argument("grid resolution " + std::to_string(resolution_m) + " m must be > 0");
+  }
+  GridGeometry g;
+  g.resolution_m = resolution_m;
+  g.origin_x_m = std::floor((lo.x_m - margin_m) / resolution_m) * resolution_m;
+  g.origin_y_m = std::floor((lo.y_m - margin_m) / resolution_m) * resolution_m;
+  const double w = std::ceil((hi.x_m + margin_m - g.origin_x_m) / resolution_m);
+  const double h = std::ceil((hi.y_m + margin_m - g.origin_y_m) / resolution_m);
+  if (!(w * h <= kMaxCells)) {
+    throw std::invalid_argument("a grid of " + std::to_string(resolution_m) + " m gives " + std::to_string(w) + " x " +
+                                std::to_string(h) + " cells (over 2e8): raise the resolution");
+  }
+  g.size_x = static_cast<int>(w);
+  g.size_y = static_cast<int>(h);
+  return g;
+}
+
 }  // namespace hilbert_explorer
