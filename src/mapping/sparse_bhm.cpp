@@ -209,6 +209,54 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
     }
   };
 
+  active_slots_.clear();
+  rejected_slots_.clear();
+  const ScratchReset reset_scratch{local_of_slot_, active_slots_, rejected_slots_};
+  buildFeatureRows(points, is_selected, all_hinges);
+  const std::size_t N = points.size();
+  // 2. Prior = current posterior (held fixed for the whole scan). The bias, if used, is the last
+  //    unknown and has feature 1 on every row.
+  const std::size_t K = active_slots_.size();
+  const bool bias = config_.use_bias;
+  const std::size_t M = K + (bias ? 1 : 0);
+  stats.points = N;
+  stats.active_hinges = M;
+  const auto nnz = static_cast<std::size_t>(row_ptr_[N]);
+  stats.feature_nnz = nnz;
+  m0_.resize(M);
+  s0_.resize(M);
+  for (std::size_t k = 0; k < K; ++k) {
+    m0_[k] = means_[active_slots_[k]];
+    s0_[k] = vars_[active_slots_[k]];
+  }
+  if (bias) {
+    m0_[K] = bias_mean_;
+    s0_[K] = bias_var_;
+  }
+  mu_ = m0_;
+  s_post_ = s0_;
+
+  transposeFeatureRows();
+  row_t_.resize(N);
+  xi_lambda_.resize(N);
+  for (int em = 0; em < config_.em_iterations; ++em) emIteration(stats);
+
+  // 6. Write the posterior back (the scratch index is reset by reset_scratch).
+  for (std::size_t k = 0; k < K; ++k) {
+    means_[active_slots_[k]] = mu_[k];
+    vars_[active_slots_[k]] = s_post_[k];
+    updated_in_[active_slots_[k]] = scans_ + 1;  // this update's number (scans_ after it)
+  }
+  if (bias) {
+    bias_mean_ = mu_[K];
+    bias_var_ = s_post_[K];
+  }
+  ++scans_;
+  return stats;
+}
+
+void SparseBhm::buildFeatureRows(const std::vector<LabelledPoint>& points, const std::function<bool(const HingeIndex&)>* is_selected,
+                                 bool all_hinges) {
   // 1. Sparse feature rows over the active (selected) hinges; unselected hinges become a fixed
   //    offset (mean and variance of their part of the logit). The selection predicate is asked
   //    once per hinge (its answer is kept in local_of_slot_: >= 0 active, kRejected not
@@ -218,9 +266,6 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
   const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
   const std::int32_t B = config_.block_size_hinges;
   const std::size_t N = points.size();
-  active_slots_.clear();
-  rejected_slots_.clear();
-  const ScratchReset reset_scratch{local_of_slot_, active_slots_, rejected_slots_};
   row_ptr_.assign(1, 0);
   offset_mean_.assign(N, 0.0);
   offset_var_.assign(N, 0.0);
@@ -312,28 +357,11 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
     row_ptr_[n + 1] = static_cast<std::int32_t>(written);
   }
 
-  // 2. Prior = current posterior (held fixed for the whole scan). The bias, if used, is the last
-  //    unknown and has feature 1 on every row.
-  const std::size_t K = active_slots_.size();
-  const bool bias = config_.use_bias;
-  const std::size_t M = K + (bias ? 1 : 0);
-  stats.points = N;
-  stats.active_hinges = M;
-  const auto nnz = static_cast<std::size_t>(row_ptr_[N]);
-  stats.feature_nnz = nnz;
-  m0_.resize(M);
-  s0_.resize(M);
-  for (std::size_t k = 0; k < K; ++k) {
-    m0_[k] = means_[active_slots_[k]];
-    s0_[k] = vars_[active_slots_[k]];
-  }
-  if (bias) {
-    m0_[K] = bias_mean_;
-    s0_[K] = bias_var_;
-  }
-  mu_ = m0_;
-  s_post_ = s0_;
+}
 
+void SparseBhm::transposeFeatureRows() {
+  const std::size_t K = active_slots_.size(), N = labels_.size();
+  const auto nnz = static_cast<std::size_t>(row_ptr_[N]);
   // The transpose of Phi (CSC: per active hinge its points, in point order), so that Phi^T t is a
   // gather per hinge instead of a scatter per non-zero (whose store-to-load chains dominated the
   // update). Adding in point order keeps every sum bit-identical to the scatter.
@@ -350,139 +378,141 @@ SparseBhm::UpdateStats SparseBhm::updateImpl(const std::vector<LabelledPoint>& p
       val_t_[at] = val_[e];
     }
   }
+}
+
+void SparseBhm::phiTransposeTimes(const std::vector<double>& t, std::vector<double>& out) const {
   // out[k] = init[k] + sum over hinge k's points n of val * t[n] (Phi^T t), for the K hinges.
-  auto phiTransposeTimes = [&](const std::vector<double>& t, std::vector<double>& out) {
-    for (std::size_t k = 0; k < K; ++k) {
-      double acc = out[k];
-      for (std::int32_t e = col_ptr_[k]; e < col_ptr_[k + 1]; ++e) acc += val_t_[e] * t[row_of_[e]];
-      out[k] = acc;
-    }
-  };
-  row_t_.resize(N);
+  const std::size_t K = active_slots_.size();
+  for (std::size_t k = 0; k < K; ++k) {
+    double acc = out[k];
+    for (std::int32_t e = col_ptr_[k]; e < col_ptr_[k + 1]; ++e) acc += val_t_[e] * t[row_of_[e]];
+    out[k] = acc;
+  }
+}
 
-  // Phi v over the active unknowns (bias included) -> phi_p_ (length N).
-  auto phiTimes = [&](const std::vector<double>& v, std::vector<double>& out) {
-    out.resize(N);
-    for (std::size_t n = 0; n < N; ++n) {
-      double acc = bias ? v[K] : 0.0;
-      for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) acc += val_[e] * v[col_[e]];
-      out[n] = acc;
-    }
-  };
+void SparseBhm::phiTimes(const std::vector<double>& v, std::vector<double>& out) const {
+  // Phi v over the active unknowns (bias included), length N.
+  const std::size_t K = active_slots_.size(), N = labels_.size();
+  const bool bias = config_.use_bias;
+  out.resize(N);
+  for (std::size_t n = 0; n < N; ++n) {
+    double acc = bias ? v[K] : 0.0;
+    for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) acc += val_[e] * v[col_[e]];
+    out[n] = acc;
+  }
+}
+
+void SparseBhm::applyPrecision(const std::vector<double>& v, std::vector<double>& out, bool phi_v_known) {
+  // P v; `phi_v_known`: phi_p_ already holds Phi v.
+  const std::size_t K = active_slots_.size(), N = labels_.size();
+  const bool bias = config_.use_bias;
+  const std::size_t M = K + (bias ? 1 : 0);
+  const std::vector<double>& lambda = xi_lambda_;
+  if (!phi_v_known) phiTimes(v, phi_p_);
+  out.resize(M);
+  for (std::size_t k = 0; k < M; ++k) out[k] = v[k] / s0_[k];
+  for (std::size_t n = 0; n < N; ++n) row_t_[n] = 2.0 * lambda[n] * phi_p_[n];
+  phiTransposeTimes(row_t_, out);
+  if (bias) {
+    for (std::size_t n = 0; n < N; ++n) out[K] += row_t_[n];
+  }
+}
+
+void SparseBhm::emIteration(UpdateStats& stats) {
+  const std::size_t K = active_slots_.size(), N = labels_.size();
+  const bool bias = config_.use_bias;
+  const std::size_t M = K + (bias ? 1 : 0);
   std::vector<double>& lambda = xi_lambda_;
-  lambda.resize(N);
-
-  for (int em = 0; em < config_.em_iterations; ++em) {
-    // 3. xi from the current posterior: xi^2 = phi^T (S + mu mu^T) phi, including the offset.
-    //    The same pass gives Phi mu (summed like phiTimes), the first product of the CG below.
-    phi_p_.resize(N);
+  // 3. xi from the current posterior: xi^2 = phi^T (S + mu mu^T) phi, including the offset.
+  //    The same pass gives Phi mu (summed like phiTimes), the first product of the CG below.
+  phi_p_.resize(N);
+  for (std::size_t n = 0; n < N; ++n) {
+    double a = offset_mean_[n] + (bias ? mu_[K] : 0.0);
+    double v = offset_var_[n] + (bias ? s_post_[K] : 0.0);
+    double phi_mu = bias ? mu_[K] : 0.0;
+    for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) {
+      const double t = val_[e] * mu_[col_[e]];
+      a += t;
+      phi_mu += t;
+      v += val_[e] * val_[e] * s_post_[col_[e]];
+    }
+    phi_p_[n] = phi_mu;
+    lambda[n] = jjLambda(std::sqrt(v + a * a));
+  }
+  // 4. Precision diagonal and right-hand side of P mu = S0^-1 mu0 + Phi^T (y - 1/2 - 2 lambda off).
+  prec_.resize(M);
+  rhs_.resize(M);
+  for (std::size_t k = 0; k < M; ++k) {
+    prec_[k] = 1.0 / s0_[k];
+    rhs_[k] = m0_[k] / s0_[k];
+  }
+  for (std::size_t n = 0; n < N; ++n) row_t_[n] = labels_[n] - 0.5 - 2.0 * lambda[n] * offset_mean_[n];
+  for (std::size_t k = 0; k < K; ++k) {
+    double pk = prec_[k];
+    for (std::int32_t e = col_ptr_[k]; e < col_ptr_[k + 1]; ++e) {
+      pk += 2.0 * lambda[static_cast<std::size_t>(row_of_[e])] * val_t_[e] * val_t_[e];
+    }
+    prec_[k] = pk;
+  }
+  phiTransposeTimes(row_t_, rhs_);
+  if (bias) {
     for (std::size_t n = 0; n < N; ++n) {
-      double a = offset_mean_[n] + (bias ? mu_[K] : 0.0);
-      double v = offset_var_[n] + (bias ? s_post_[K] : 0.0);
-      double phi_mu = bias ? mu_[K] : 0.0;
-      for (std::int32_t e = row_ptr_[n]; e < row_ptr_[n + 1]; ++e) {
-        const double t = val_[e] * mu_[col_[e]];
-        a += t;
-        phi_mu += t;
-        v += val_[e] * val_[e] * s_post_[col_[e]];
-      }
-      phi_p_[n] = phi_mu;
-      lambda[n] = jjLambda(std::sqrt(v + a * a));
+      prec_[K] += 2.0 * lambda[n];
+      rhs_[K] += row_t_[n];
     }
-    // 4. Precision diagonal and right-hand side of P mu = S0^-1 mu0 + Phi^T (y - 1/2 - 2 lambda off).
-    prec_.resize(M);
-    rhs_.resize(M);
+  }
+  solveCg(stats);
+  s_post_.swap(s_new_);
+}
+
+void SparseBhm::solveCg(UpdateStats& stats) {
+  // 5. Jacobi-preconditioned CG on the coupled system, warm-started at the current mean.
+  const std::size_t M = active_slots_.size() + (config_.use_bias ? 1 : 0);
+  // The new variances 1 / P_kk are also the Jacobi preconditioner.
+  s_new_.resize(M);
+  for (std::size_t k = 0; k < M; ++k) s_new_[k] = 1.0 / prec_[k];
+  applyPrecision(mu_, ap_, /*phi_v_known=*/true);
+  r_.resize(M);
+  double bnorm2 = 0.0, rnorm2 = 0.0;
+  for (std::size_t k = 0; k < M; ++k) {
+    r_[k] = rhs_[k] - ap_[k];
+    bnorm2 += rhs_[k] * rhs_[k];
+    rnorm2 += r_[k] * r_[k];
+  }
+  std::vector<double>& z = z_;
+  z.resize(M);
+  p_.resize(M);
+  double rz = 0.0;
+  for (std::size_t k = 0; k < M; ++k) {
+    z[k] = r_[k] * s_new_[k];
+    p_[k] = z[k];
+    rz += r_[k] * z[k];
+  }
+  const double tol2 = config_.cg_relative_tolerance * config_.cg_relative_tolerance * bnorm2;
+  int it = 0;
+  while (it < config_.cg_max_iterations && rnorm2 > tol2) {
+    applyPrecision(p_, ap_, false);
+    double pap = 0.0;
+    for (std::size_t k = 0; k < M; ++k) pap += p_[k] * ap_[k];
+    if (!(pap > 0.0)) break;  // P is SPD; a non-positive curvature means we are at round-off
+    const double alpha = rz / pap;
+    double rz_new = 0.0;
+    rnorm2 = 0.0;
     for (std::size_t k = 0; k < M; ++k) {
-      prec_[k] = 1.0 / s0_[k];
-      rhs_[k] = m0_[k] / s0_[k];
-    }
-    for (std::size_t n = 0; n < N; ++n) row_t_[n] = labels_[n] - 0.5 - 2.0 * lambda[n] * offset_mean_[n];
-    for (std::size_t k = 0; k < K; ++k) {
-      double pk = prec_[k];
-      for (std::int32_t e = col_ptr_[k]; e < col_ptr_[k + 1]; ++e) {
-        pk += 2.0 * lambda[static_cast<std::size_t>(row_of_[e])] * val_t_[e] * val_t_[e];
-      }
-      prec_[k] = pk;
-    }
-    phiTransposeTimes(row_t_, rhs_);
-    if (bias) {
-      for (std::size_t n = 0; n < N; ++n) {
-        prec_[K] += 2.0 * lambda[n];
-        rhs_[K] += row_t_[n];
-      }
-    }
-    // 5. Jacobi-preconditioned CG on the coupled system, warm-started at the current mean.
-    // P v; `phi_v_known`: phi_p_ already holds Phi v.
-    auto applyP = [&](const std::vector<double>& v, std::vector<double>& out, bool phi_v_known) {
-      if (!phi_v_known) phiTimes(v, phi_p_);
-      out.resize(M);
-      for (std::size_t k = 0; k < M; ++k) out[k] = v[k] / s0_[k];
-      for (std::size_t n = 0; n < N; ++n) row_t_[n] = 2.0 * lambda[n] * phi_p_[n];
-      phiTransposeTimes(row_t_, out);
-      if (bias) {
-        for (std::size_t n = 0; n < N; ++n) out[K] += row_t_[n];
-      }
-    };
-    // The new variances 1 / P_kk are also the Jacobi preconditioner.
-    s_new_.resize(M);
-    for (std::size_t k = 0; k < M; ++k) s_new_[k] = 1.0 / prec_[k];
-    applyP(mu_, ap_, /*phi_v_known=*/true);
-    r_.resize(M);
-    double bnorm2 = 0.0, rnorm2 = 0.0;
-    for (std::size_t k = 0; k < M; ++k) {
-      r_[k] = rhs_[k] - ap_[k];
-      bnorm2 += rhs_[k] * rhs_[k];
+      mu_[k] += alpha * p_[k];
+      r_[k] -= alpha * ap_[k];
+      z[k] = r_[k] * s_new_[k];
+      rz_new += r_[k] * z[k];
       rnorm2 += r_[k] * r_[k];
     }
-    std::vector<double>& z = z_;
-    z.resize(M);
-    p_.resize(M);
-    double rz = 0.0;
-    for (std::size_t k = 0; k < M; ++k) {
-      z[k] = r_[k] * s_new_[k];
-      p_[k] = z[k];
-      rz += r_[k] * z[k];
-    }
-    const double tol2 = config_.cg_relative_tolerance * config_.cg_relative_tolerance * bnorm2;
-    int it = 0;
-    while (it < config_.cg_max_iterations && rnorm2 > tol2) {
-      applyP(p_, ap_, false);
-      double pap = 0.0;
-      for (std::size_t k = 0; k < M; ++k) pap += p_[k] * ap_[k];
-      if (!(pap > 0.0)) break;  // P is SPD; a non-positive curvature means we are at round-off
-      const double alpha = rz / pap;
-      double rz_new = 0.0;
-      rnorm2 = 0.0;
-      for (std::size_t k = 0; k < M; ++k) {
-        mu_[k] += alpha * p_[k];
-        r_[k] -= alpha * ap_[k];
-        z[k] = r_[k] * s_new_[k];
-        rz_new += r_[k] * z[k];
-        rnorm2 += r_[k] * r_[k];
-      }
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      for (std::size_t k = 0; k < M; ++k) p_[k] = z[k] + beta * p_[k];
-      ++it;
-    }
-    stats.cg_iterations += it;
-    if (it == config_.cg_max_iterations && rnorm2 > tol2) ++stats.cg_capped;
-    stats.cg_relative_residual = bnorm2 > 0.0 ? std::sqrt(rnorm2 / bnorm2) : 0.0;
-    s_post_.swap(s_new_);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t k = 0; k < M; ++k) p_[k] = z[k] + beta * p_[k];
+    ++it;
   }
-
-  // 6. Write the posterior back (the scratch index is reset by reset_scratch).
-  for (std::size_t k = 0; k < K; ++k) {
-    means_[active_slots_[k]] = mu_[k];
-    vars_[active_slots_[k]] = s_post_[k];
-    updated_in_[active_slots_[k]] = scans_ + 1;  // this update's number (scans_ after it)
-  }
-  if (bias) {
-    bias_mean_ = mu_[K];
-    bias_var_ = s_post_[K];
-  }
-  ++scans_;
-  return stats;
+  stats.cg_iterations += it;
+  if (it == config_.cg_max_iterations && rnorm2 > tol2) ++stats.cg_capped;
+  stats.cg_relative_residual = bnorm2 > 0.0 ? std::sqrt(rnorm2 / bnorm2) : 0.0;
 }
 
 double SparseBhm::maxAbsCoordinateM() const {

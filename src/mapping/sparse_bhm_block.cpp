@@ -136,19 +136,53 @@ void SparseBhm::predictBlock(const GridGeometry& grid, int col_begin, int row_be
   }
 }
 
+// The frame of one predictTile call: the tile (c0, r0, W x H cells, output row stride), its cells'
+// columns [cmin, cmax) (Wc = wc of them), the hinge window [I0, I1] x [J0, J1] (Ww x Hw), the
+// longest column band Kt = kt, the padded table width ws and one table plane (kt x ws).
+struct SparseBhm::TileFrame {
+  int c0 = 0, r0 = 0, W = 0, H = 0, stride = 0;
+  int cmin = 0, cmax = 0, Wc = 0, Kt = 0;
+  std::size_t wc = 0, kt = 0, ws = 0, hh = 0, Ww = 0, Hw = 0, plane = 0;
+  std::int32_t I0 = INT32_MAX, I1 = INT32_MIN, J0 = INT32_MAX, J1 = INT32_MIN;
+};
+
 void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int H, int stride, float* p_out,
                             float* var_out, float* ent_out, const std::pair<int, int>* spans,
                             std::uint8_t* changed) const {
+  // The steps below share the tile's frame (TileFrame); each says what it computes.
+  TileFrame f;
+  f.c0 = c0;
+  f.r0 = r0;
+  f.W = W;
+  f.H = H;
+  f.stride = stride;
+  if (!tileRows(f, spans)) return;
   Scratch& S = scratch();
-  const double s = config_.hinge_spacing_m, g = config_.gamma, cut = config_.kernel_cutoff;
-  const double prior_var = config_.prior_variance, r_c = cutoff_radius_m_;
-  const bool bias = config_.use_bias;
-  const std::int32_t B = config_.block_size_hinges;
+  f.hh = static_cast<std::size_t>(H);
+  grow(S.j_lo, f.hh);
+  grow(S.j_hi, f.hh);
+  tileBands(f, grid);
+  if (changed != nullptr && !tileChangedCells(f, grid, changed)) return;
+  f.kt = static_cast<std::size_t>(f.Kt);
+  tileColumnFactors(f, grid);
+  tileRowFactors(f, grid);
+  tileHingeWindow(f);
+  tilePrefixSums(f);
+  tileCells(f, p_out, var_out, ent_out);
+}
 
+bool SparseBhm::tileRows(TileFrame& f, const std::pair<int, int>* spans) const {
+  Scratch& S = scratch();
+  const auto c0 = f.c0;
+  const auto W = f.W;
+  const auto H = f.H;
+  auto& cmin = f.cmin;
+  auto& cmax = f.cmax;
   // The tile's cells, row by row, relative to column c0; the columns any row uses: [cmin, cmax).
   grow(S.lo, static_cast<std::size_t>(H));
   grow(S.hi, static_cast<std::size_t>(H));
-  int cmin = W, cmax = 0;
+  cmin = W;
+  cmax = 0;
   for (int k = 0; k < H; ++k) {
     int lo = 0, hi = W;
     if (spans != nullptr) {
@@ -163,108 +197,139 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
       cmax = std::max(cmax, hi);
     }
   }
-  if (cmax <= cmin) return;
+  return cmax > cmin;
+}
 
+void SparseBhm::tileBands(TileFrame& f, const GridGeometry& grid) const {
+  Scratch& S = scratch();
+  const double s = config_.hinge_spacing_m;
+  const double r_c = cutoff_radius_m_;
+  const auto c0 = f.c0;
+  const auto r0 = f.r0;
+  const auto H = f.H;
+  const auto cmin = f.cmin;
+  const auto cmax = f.cmax;
+  auto& Wc = f.Wc;
+  auto& Kt = f.Kt;
+  auto& wc = f.wc;
+  auto& I0 = f.I0;
+  auto& I1 = f.I1;
+  auto& J0 = f.J0;
+  auto& J1 = f.J1;
   // Lattice bands of the columns [cmin, cmax) and of the rows with cells: the tile's hinge window
   // [J0, J1] x [I0, I1].
-  int Wc = 0;
-  std::size_t wc = 0;
-  std::int32_t I0 = INT32_MAX, I1 = INT32_MIN, J0 = INT32_MAX, J1 = INT32_MIN;
-  int Kt = 0;
-  const auto bands = [&] {
-    Wc = cmax - cmin;  // table column c is tile column cmin + c
-    wc = static_cast<std::size_t>(Wc);
-    grow(S.i_lo, wc);
-    grow(S.i_hi, wc);
-    I0 = INT32_MAX, I1 = INT32_MIN, J0 = INT32_MAX, J1 = INT32_MIN, Kt = 0;
-    for (int c = 0; c < Wc; ++c) {
-      latticeRange(grid.cellCentreX(c0 + cmin + c), r_c, s, &S.i_lo[static_cast<std::size_t>(c)],
-                   &S.i_hi[static_cast<std::size_t>(c)]);
-      I0 = std::min(I0, S.i_lo[static_cast<std::size_t>(c)]);
-      I1 = std::max(I1, S.i_hi[static_cast<std::size_t>(c)]);
-      Kt = std::max(Kt, S.i_hi[static_cast<std::size_t>(c)] - S.i_lo[static_cast<std::size_t>(c)] + 1);
-    }
-    for (int k = 0; k < H; ++k) {
-      if (S.hi[static_cast<std::size_t>(k)] <= S.lo[static_cast<std::size_t>(k)]) continue;
-      latticeRange(grid.cellCentreY(r0 + k), r_c, s, &S.j_lo[static_cast<std::size_t>(k)], &S.j_hi[static_cast<std::size_t>(k)]);
-      J0 = std::min(J0, S.j_lo[static_cast<std::size_t>(k)]);
-      J1 = std::max(J1, S.j_hi[static_cast<std::size_t>(k)]);
-    }
-  };
-  const auto hh = static_cast<std::size_t>(H);
-  grow(S.j_lo, hh);
-  grow(S.j_hi, hh);
-  bands();
-
-  if (changed != nullptr) {
-    // Which cells read a hinge the last update solved for: a summed-area table of the window's
-    // "updated in the last update" flags, one query per cell over its band. Each row then shrinks
-    // to its first..last such cell (cells in between are computed but not flagged).
-    const std::size_t sw = static_cast<std::size_t>(I1 - I0 + 2), sh = static_cast<std::size_t>(J1 - J0 + 2);
-    grow(S.sat, sw * sh);
-    std::fill(S.sat.begin(), S.sat.begin() + static_cast<std::ptrdiff_t>(sw), 0);
-    for (std::int32_t j = J0; j <= J1; ++j) {
-      const std::int32_t bj = floorDiv(j, B);
-      std::int32_t* row = S.sat.data() + static_cast<std::size_t>(j - J0 + 1) * sw;
-      const std::int32_t* above = row - sw;
-      row[0] = 0;
-      std::int32_t run = 0;
-      for (std::int32_t i = I0; i <= I1;) {
-        const std::int32_t bi = floorDiv(i, B);
-        const std::int32_t end = std::min(I1, (bi + 1) * B - 1);
-        const std::int32_t b = blocks_.find(bi, bj);
-        for (std::int32_t ii = i; ii <= end; ++ii) {
-          const bool updated =
-              b >= 0 && scans_ > 0 && updated_in_[static_cast<std::size_t>(blocks_.slot(b, ii, j))] == scans_;
-          run += updated ? 1 : 0;
-          row[static_cast<std::size_t>(ii - I0 + 1)] = above[static_cast<std::size_t>(ii - I0 + 1)] + run;
-        }
-        i = end + 1;
-      }
-    }
-    const int old_cmin = cmin;
-    cmin = W;
-    cmax = 0;
-    // Per column, its band's bounds in the table (relative to the old cmin).
-    grow(S.sx0, wc);
-    grow(S.sx1, wc);
-    for (std::size_t t = 0; t < wc; ++t) {
-      S.sx0[t] = S.i_lo[t] - I0;
-      S.sx1[t] = S.i_hi[t] - I0 + 1;
-    }
-    for (int k = 0; k < H; ++k) {
-      const auto kk = static_cast<std::size_t>(k);
-      if (S.hi[kk] <= S.lo[kk]) continue;
-      const std::int32_t* below = S.sat.data() + static_cast<std::size_t>(S.j_lo[kk] - J0) * sw;
-      const std::int32_t* above = S.sat.data() + static_cast<std::size_t>(S.j_hi[kk] - J0 + 1) * sw;
-      const std::int32_t* x0 = S.sx0.data() - old_cmin;
-      const std::int32_t* x1 = S.sx1.data() - old_cmin;
-      std::uint8_t* flags = changed + kk * static_cast<std::size_t>(stride);
-      int first = S.hi[kk], last = S.lo[kk] - 1;
-      for (int c = S.lo[kk]; c < S.hi[kk]; ++c) {
-        const std::int32_t n = above[x1[c]] - below[x1[c]] - above[x0[c]] + below[x0[c]];
-        flags[c] = n > 0 ? 1 : 0;
-        if (n > 0) {
-          first = std::min(first, c);
-          last = c;
-        }
-      }
-      S.lo[kk] = first;
-      S.hi[kk] = std::max(first, last + 1);
-      if (S.hi[kk] > S.lo[kk]) {
-        cmin = std::min(cmin, S.lo[kk]);
-        cmax = std::max(cmax, S.hi[kk]);
-      }
-    }
-    if (cmax <= cmin) return;
-    bands();
+  Wc = cmax - cmin;  // table column c is tile column cmin + c
+  wc = static_cast<std::size_t>(Wc);
+  grow(S.i_lo, wc);
+  grow(S.i_hi, wc);
+  I0 = INT32_MAX, I1 = INT32_MIN, J0 = INT32_MAX, J1 = INT32_MIN, Kt = 0;
+  for (int c = 0; c < Wc; ++c) {
+    latticeRange(grid.cellCentreX(c0 + cmin + c), r_c, s, &S.i_lo[static_cast<std::size_t>(c)],
+                 &S.i_hi[static_cast<std::size_t>(c)]);
+    I0 = std::min(I0, S.i_lo[static_cast<std::size_t>(c)]);
+    I1 = std::max(I1, S.i_hi[static_cast<std::size_t>(c)]);
+    Kt = std::max(Kt, S.i_hi[static_cast<std::size_t>(c)] - S.i_lo[static_cast<std::size_t>(c)] + 1);
   }
-  const auto kt = static_cast<std::size_t>(Kt);
+  for (int k = 0; k < H; ++k) {
+    if (S.hi[static_cast<std::size_t>(k)] <= S.lo[static_cast<std::size_t>(k)]) continue;
+    latticeRange(grid.cellCentreY(r0 + k), r_c, s, &S.j_lo[static_cast<std::size_t>(k)], &S.j_hi[static_cast<std::size_t>(k)]);
+    J0 = std::min(J0, S.j_lo[static_cast<std::size_t>(k)]);
+    J1 = std::max(J1, S.j_hi[static_cast<std::size_t>(k)]);
+  }
+}
 
+bool SparseBhm::tileChangedCells(TileFrame& f, const GridGeometry& grid, std::uint8_t* changed) const {
+  Scratch& S = scratch();
+  const std::int32_t B = config_.block_size_hinges;
+  const auto W = f.W;
+  const auto H = f.H;
+  const auto stride = f.stride;
+  auto& cmin = f.cmin;
+  auto& cmax = f.cmax;
+  const auto wc = f.wc;
+  const auto I0 = f.I0;
+  const auto I1 = f.I1;
+  const auto J0 = f.J0;
+  const auto J1 = f.J1;
+  // Which cells read a hinge the last update solved for: a summed-area table of the window's
+  // "updated in the last update" flags, one query per cell over its band. Each row then shrinks
+  // to its first..last such cell (cells in between are computed but not flagged).
+  const std::size_t sw = static_cast<std::size_t>(I1 - I0 + 2), sh = static_cast<std::size_t>(J1 - J0 + 2);
+  grow(S.sat, sw * sh);
+  std::fill(S.sat.begin(), S.sat.begin() + static_cast<std::ptrdiff_t>(sw), 0);
+  for (std::int32_t j = J0; j <= J1; ++j) {
+    const std::int32_t bj = floorDiv(j, B);
+    std::int32_t* row = S.sat.data() + static_cast<std::size_t>(j - J0 + 1) * sw;
+    const std::int32_t* above = row - sw;
+    row[0] = 0;
+    std::int32_t run = 0;
+    for (std::int32_t i = I0; i <= I1;) {
+      const std::int32_t bi = floorDiv(i, B);
+      const std::int32_t end = std::min(I1, (bi + 1) * B - 1);
+      const std::int32_t b = blocks_.find(bi, bj);
+      for (std::int32_t ii = i; ii <= end; ++ii) {
+        const bool updated =
+            b >= 0 && scans_ > 0 && updated_in_[static_cast<std::size_t>(blocks_.slot(b, ii, j))] == scans_;
+        run += updated ? 1 : 0;
+        row[static_cast<std::size_t>(ii - I0 + 1)] = above[static_cast<std::size_t>(ii - I0 + 1)] + run;
+      }
+      i = end + 1;
+    }
+  }
+  const int old_cmin = cmin;
+  cmin = W;
+  cmax = 0;
+  // Per column, its band's bounds in the table (relative to the old cmin).
+  grow(S.sx0, wc);
+  grow(S.sx1, wc);
+  for (std::size_t t = 0; t < wc; ++t) {
+    S.sx0[t] = S.i_lo[t] - I0;
+    S.sx1[t] = S.i_hi[t] - I0 + 1;
+  }
+  for (int k = 0; k < H; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (S.hi[kk] <= S.lo[kk]) continue;
+    const std::int32_t* below = S.sat.data() + static_cast<std::size_t>(S.j_lo[kk] - J0) * sw;
+    const std::int32_t* above = S.sat.data() + static_cast<std::size_t>(S.j_hi[kk] - J0 + 1) * sw;
+    const std::int32_t* x0 = S.sx0.data() - old_cmin;
+    const std::int32_t* x1 = S.sx1.data() - old_cmin;
+    std::uint8_t* flags = changed + kk * static_cast<std::size_t>(stride);
+    int first = S.hi[kk], last = S.lo[kk] - 1;
+    for (int c = S.lo[kk]; c < S.hi[kk]; ++c) {
+      const std::int32_t n = above[x1[c]] - below[x1[c]] - above[x0[c]] + below[x0[c]];
+      flags[c] = n > 0 ? 1 : 0;
+      if (n > 0) {
+        first = std::min(first, c);
+        last = c;
+      }
+    }
+    S.lo[kk] = first;
+    S.hi[kk] = std::max(first, last + 1);
+    if (S.hi[kk] > S.lo[kk]) {
+      cmin = std::min(cmin, S.lo[kk]);
+      cmax = std::max(cmax, S.hi[kk]);
+    }
+  }
+  if (cmax <= cmin) return false;
+  tileBands(f, grid);
+  return true;
+}
+
+void SparseBhm::tileColumnFactors(TileFrame& f, const GridGeometry& grid) const {
+  Scratch& S = scratch();
+  const double s = config_.hinge_spacing_m;
+  const double g = config_.gamma;
+  const auto c0 = f.c0;
+  const auto cmin = f.cmin;
+  const auto Kt = f.Kt;
+  const auto wc = f.wc;
+  const auto kt = f.kt;
+  auto& ws = f.ws;
+  const auto I0 = f.I0;
   // 1. Columns: x factors exp(-g dx^2) from the expression predict() uses, sorted descending.
   //    Tables are ws >= Wc columns wide, a multiple of 4: the padding columns (factor 0, all sums
   //    0) let the per-cell loops run on whole SIMD packets from aligned starts.
-  const std::size_t ws = (wc + kPad - 1) / kPad * kPad;
+  ws = (wc + kPad - 1) / kPad * kPad;
   grow(S.exs, kt * ws);
   grow(S.ex2, kt * ws);
   grow(S.idx, kt * ws);
@@ -307,7 +372,15 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
       }
     }
   }
+}
 
+void SparseBhm::tileRowFactors(const TileFrame& f, const GridGeometry& grid) const {
+  Scratch& S = scratch();
+  const double s = config_.hinge_spacing_m;
+  const double g = config_.gamma;
+  const auto r0 = f.r0;
+  const auto H = f.H;
+  const auto hh = f.hh;
   // 2. Rows: y factors.
   grow(S.ey, hh * kMaxNeighbourhoodSide);
   for (int k = 0; k < H; ++k) {
@@ -319,10 +392,23 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
           std::exp(-g * (y - j * s) * (y - j * s));
     }
   }
+}
 
+void SparseBhm::tileHingeWindow(TileFrame& f) const {
+  Scratch& S = scratch();
+  const double prior_var = config_.prior_variance;
+  const bool bias = config_.use_bias;
+  const std::int32_t B = config_.block_size_hinges;
+  auto& Ww = f.Ww;
+  auto& Hw = f.Hw;
+  const auto I0 = f.I0;
+  const auto I1 = f.I1;
+  const auto J0 = f.J0;
+  const auto J1 = f.J1;
   // 3. The tile's hinge window [J0, J1] x [I0, I1], dense: mean, variance, whether data reached it.
   //    Hinges in unallocated blocks carry the prior (mean 0, prior variance), as in predict().
-  const auto Ww = static_cast<std::size_t>(I1 - I0 + 1), Hw = static_cast<std::size_t>(J1 - J0 + 1);
+  Ww = static_cast<std::size_t>(I1 - I0 + 1);
+  Hw = static_cast<std::size_t>(J1 - J0 + 1);
   grow(S.w, Ww * Hw);
   grow(S.v, Ww * Hw);
   if (bias) grow(S.reached, Ww * Hw);
@@ -348,10 +434,22 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
       i = end + 1;
     }
   }
+}
 
+void SparseBhm::tilePrefixSums(TileFrame& f) const {
+  Scratch& S = scratch();
+  const bool bias = config_.use_bias;
+  const auto H = f.H;
+  const auto cmin = f.cmin;
+  const auto kt = f.kt;
+  const auto ws = f.ws;
+  const auto Ww = f.Ww;
+  const auto Hw = f.Hw;
+  auto& plane = f.plane;
+  const auto J0 = f.J0;
   // 4. Prefix sums per (hinge row, sorted position, column): sum over the column's first m + 1
   //    hinges (by x factor) of ex * mean, ex^2 * variance (and, with the bias, of "has data").
-  const std::size_t plane = kt * ws;
+  plane = kt * ws;
   grow(S.P, Hw * plane);
   grow(S.PV, Hw * plane);
   if (bias) {
@@ -411,7 +509,20 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
       }
     }
   }
+}
 
+void SparseBhm::tileCells(const TileFrame& f, float* p_out, float* var_out, float* ent_out) const {
+  Scratch& S = scratch();
+  const double cut = config_.kernel_cutoff;
+  const double prior_var = config_.prior_variance;
+  const bool bias = config_.use_bias;
+  const auto H = f.H;
+  const auto stride = f.stride;
+  const auto cmin = f.cmin;
+  const auto kt = f.kt;
+  const auto ws = f.ws;
+  const auto plane = f.plane;
+  const auto J0 = f.J0;
   // 5. Row by row: per hinge row, the y factor times the prefix sum of the hinges that pass the
   //    cut-off. In sorted order they are a prefix of the column's hinges; positions every column
   //    of the tile keeps (or drops) are decided once per row, the others per cell. Each row runs

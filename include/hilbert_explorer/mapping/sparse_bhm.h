@@ -253,11 +253,30 @@ class SparseBhm {
   void predictTile(const GridGeometry& grid, int col_begin, int row_begin, int width, int height, int stride,
                    float* p, float* variance, float* entropy, const std::pair<int, int>* spans,
                    std::uint8_t* changed) const;
+  // The steps of predictTile, on one TileFrame (sparse_bhm_block.cpp says what each computes).
+  struct TileFrame;
+  bool tileRows(TileFrame& f, const std::pair<int, int>* spans) const;
+  void tileBands(TileFrame& f, const GridGeometry& grid) const;
+  bool tileChangedCells(TileFrame& f, const GridGeometry& grid, std::uint8_t* changed) const;
+  void tileColumnFactors(TileFrame& f, const GridGeometry& grid) const;
+  void tileRowFactors(const TileFrame& f, const GridGeometry& grid) const;
+  void tileHingeWindow(TileFrame& f) const;
+  void tilePrefixSums(TileFrame& f) const;
+  void tileCells(const TileFrame& f, float* p_out, float* var_out, float* ent_out) const;
   template <class BaseOf>
   BhmPrediction kernelSum(const double* ex, std::int32_t i0, std::int32_t i1, const double* ey, std::int32_t j0,
                           std::int32_t j1, BaseOf&& base_of) const;
   UpdateStats updateImpl(const std::vector<LabelledPoint>& points,
                          const std::function<bool(const HingeIndex&)>* is_selected, bool all_hinges);
+  // The steps of updateImpl, on the scratch below (sparse_bhm.cpp says what each computes).
+  void buildFeatureRows(const std::vector<LabelledPoint>& points, const std::function<bool(const HingeIndex&)>* is_selected,
+                        bool all_hinges);
+  void transposeFeatureRows();
+  void emIteration(UpdateStats& stats);
+  void solveCg(UpdateStats& stats);
+  void phiTransposeTimes(const std::vector<double>& t, std::vector<double>& out) const;
+  void phiTimes(const std::vector<double>& v, std::vector<double>& out) const;
+  void applyPrecision(const std::vector<double>& v, std::vector<double>& out, bool phi_v_known);
 
   Config config_;
   double cutoff_radius_m_ = 0.0;
