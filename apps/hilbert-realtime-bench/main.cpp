@@ -157,6 +157,44 @@ struct ModeRun {
   }
 };
 
+// The hull mode's flatness (last 100 scans over the first 100) and, with the all-hinges mode
+// run too, the hull's speed-up over it, the AUC differences and the fused maps' largest and mean
+// difference in p.
+void addModeComparisons(const ModeRun* hull, const ModeRun* all, nlohmann::json& report) {
+  if (hull != nullptr) {
+    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
+    report["hull_flatness_last100_over_first100"] =
+        he::quantile(slice(hull->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, 0, w), 0.5);
+  }
+  if (hull != nullptr && all != nullptr) {
+    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
+    report["hull_vs_all"] = {
+        {"speedup_median_last_100", he::quantile(slice(all->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, n - w, w), 0.5)},
+        {"speedup_median_run", he::quantile(all->total_ms, 0.5) / he::quantile(hull->total_ms, 0.5)},
+        {"auc_bhm_diff", hull->auc_bhm - all->auc_bhm},
+        {"auc_fused_diff", hull->auc_fused - all->auc_fused}};
+    // Fused maps side by side (both modes allocate the same blocks, so the extents agree).
+    const he::FusedMapWindow& a = hull->final_window;
+    const he::FusedMapWindow& b = all->final_window;
+    if (a.geometry.size_x == b.geometry.size_x && a.geometry.size_y == b.geometry.size_y &&
+        a.geometry.origin_x_m == b.geometry.origin_x_m && a.geometry.origin_y_m == b.geometry.origin_y_m) {
+      double max_diff = 0.0, sum_diff = 0.0;
+      std::size_t count = 0;
+      for (int r = 0; r < a.geometry.size_y; ++r) {
+        for (int c = 0; c < a.geometry.size_x; ++c) {
+          if (a.predicted.at<std::uint8_t>(r, c) == 0) continue;
+          const double d = std::abs(a.p_occupied.at<float>(r, c) - b.p_occupied.at<float>(r, c));
+          max_diff = std::max(max_diff, d);
+          sum_diff += d;
+          ++count;
+        }
+      }
+      report["hull_vs_all"]["fused_p_max_abs_diff"] = max_diff;
+      report["hull_vs_all"]["fused_p_mean_abs_diff"] = count ? sum_diff / static_cast<double>(count) : 0.0;
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map"};
   app.set_version_flag("--version", std::string("hilbert-realtime-bench ") + he::versionString());
@@ -281,38 +319,7 @@ int run(int argc, char** argv) {
       report["octomap"]["median_ratio_" + r->mode] = he::quantile(r->total_ms, 0.5) / he::quantile(octo_ms, 0.5);
     }
   }
-  if (hull != nullptr) {
-    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
-    report["hull_flatness_last100_over_first100"] =
-        he::quantile(slice(hull->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, 0, w), 0.5);
-  }
-  if (hull != nullptr && all != nullptr) {
-    const std::size_t n = hull->total_ms.size(), w = std::min<std::size_t>(100, n);
-    report["hull_vs_all"] = {
-        {"speedup_median_last_100", he::quantile(slice(all->total_ms, n - w, w), 0.5) / he::quantile(slice(hull->total_ms, n - w, w), 0.5)},
-        {"speedup_median_run", he::quantile(all->total_ms, 0.5) / he::quantile(hull->total_ms, 0.5)},
-        {"auc_bhm_diff", hull->auc_bhm - all->auc_bhm},
-        {"auc_fused_diff", hull->auc_fused - all->auc_fused}};
-    // Fused maps side by side (both modes allocate the same blocks, so the extents agree).
-    const he::FusedMapWindow& a = hull->final_window;
-    const he::FusedMapWindow& b = all->final_window;
-    if (a.geometry.size_x == b.geometry.size_x && a.geometry.size_y == b.geometry.size_y &&
-        a.geometry.origin_x_m == b.geometry.origin_x_m && a.geometry.origin_y_m == b.geometry.origin_y_m) {
-      double max_diff = 0.0, sum_diff = 0.0;
-      std::size_t count = 0;
-      for (int r = 0; r < a.geometry.size_y; ++r) {
-        for (int c = 0; c < a.geometry.size_x; ++c) {
-          if (a.predicted.at<std::uint8_t>(r, c) == 0) continue;
-          const double d = std::abs(a.p_occupied.at<float>(r, c) - b.p_occupied.at<float>(r, c));
-          max_diff = std::max(max_diff, d);
-          sum_diff += d;
-          ++count;
-        }
-      }
-      report["hull_vs_all"]["fused_p_max_abs_diff"] = max_diff;
-      report["hull_vs_all"]["fused_p_mean_abs_diff"] = count ? sum_diff / static_cast<double>(count) : 0.0;
-    }
-  }
+  addModeComparisons(hull, all, report);
   const std::string text = report.dump(2);
   if (!out_path.empty()) he::writeFileAtomic(out_path, text + "\n");
   std::cout << text << std::endl;

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -119,6 +120,98 @@ nlohmann::json window(const std::vector<CycleRow>& rows, double lo, double hi) {
           {"heap_mib_max", heap_max}};
 }
 
+// One round: a mission on `world` with `c`, its cycles appended to `cycles` (their scan totals
+// counting from `scans_before`); ended early, with `out_of_time` set, when `past_budget()` says the
+// wall-clock budget ran out.
+RoundRow runRound(const std::shared_ptr<const he::GroundTruthGrid>& world, const he::MissionConfig& c, std::size_t index,
+                  std::size_t scans_before, const std::function<bool()>& past_budget, std::vector<CycleRow>& cycles,
+                  bool& out_of_time) {
+  RoundRow round;
+  round.round = index;
+  round.seed = c.seed;
+  const auto round0 = Clock::now();
+  {
+    he::Mission mission(world, c);
+    auto last = Clock::now();
+    std::size_t last_scans = 0;
+    const auto on_cycle = [&](const he::Mission& m) {
+      const auto now = Clock::now();
+      CycleRow row;
+      row.round = round.round;
+      row.sim_time_s = m.sim().timeS();
+      row.scans = m.sim().scanCount() - last_scans;
+      row.scans_total = scans_before + m.sim().scanCount();
+      row.cycle_ms = m.explorer().cycles().back().totalMs();
+      row.cycle_cpu_ms = m.explorer().cycles().back().cpu_ms;
+      row.wall_ms = std::chrono::duration<double, std::milli>(now - last).count();
+      row.rss_mib = residentMiB();
+      row.heap_mib = heapMiB();
+      round.rss_peak_mib = std::max(round.rss_peak_mib, row.rss_mib);
+      cycles.push_back(row);
+      last = now;
+      last_scans = m.sim().scanCount();
+      round.scans = m.sim().scanCount();
+      round.collisions = m.sim().collisionCount();
+      round.coverage = m.sim().coverageFraction();
+      round.sim_time_s = m.sim().timeS();
+      ++round.cycles;
+      if (past_budget()) throw OutOfTime{};
+    };
+    try {
+      const he::MissionResult r = mission.run(on_cycle);
+      round.scans = r.scans;
+      round.collisions = r.collisions;
+      round.coverage = r.final_coverage;
+      round.sim_time_s = r.time_s;
+      round.stop_reason = r.stop_reason;
+    } catch (const OutOfTime&) {
+      round.stop_reason = "max_wall";
+      out_of_time = true;
+    }
+  }
+  round.wall_s = std::chrono::duration<double>(Clock::now() - round0).count();
+  malloc_trim(0);
+  round.rss_after_mib = residentMiB();
+  round.heap_after_mib = heapMiB();
+  return round;
+}
+
+// soak.json (the run's keys in `j`, to which this adds the counts, the first and last 10 % and
+// the rounds), soak_rounds.csv and soak_cycles.csv, all or none.
+void writeReport(const std::string& out_dir, const std::vector<RoundRow>& rounds, const std::vector<CycleRow>& cycles,
+                 std::size_t scans_total, nlohmann::json& j) {
+  const double total = static_cast<double>(scans_total);
+  // The soak's own per-cycle records, which the resident size includes (they grow with the run).
+  j["records_mib"] = static_cast<double>(cycles.size() * sizeof(CycleRow)) / (1024.0 * 1024.0);
+  j["scans"] = scans_total;
+  j["rounds"] = rounds.size();
+  j["cycles"] = cycles.size();
+  j["first_10pct"] = window(cycles, 0.0, 0.1 * total);
+  j["last_10pct"] = window(cycles, 0.9 * total, total);
+  nlohmann::json per_round = nlohmann::json::array();
+  std::ostringstream rounds_csv, cycles_csv;
+  rounds_csv << "round,seed,scans,cycles,coverage,sim_time_s,wall_s,collisions,rss_peak_mib,rss_after_mib,heap_after_mib,stop_reason\n";
+  for (const RoundRow& r : rounds) {
+    per_round.push_back({{"round", r.round}, {"seed", r.seed}, {"scans", r.scans}, {"coverage", r.coverage},
+                         {"collisions", r.collisions}, {"rss_peak_mib", r.rss_peak_mib}, {"rss_after_mib", r.rss_after_mib}, {"heap_after_mib", r.heap_after_mib},
+                         {"wall_s", r.wall_s}, {"stop_reason", r.stop_reason}});
+    rounds_csv << r.round << ',' << r.seed << ',' << r.scans << ',' << r.cycles << ',' << r.coverage << ',' << r.sim_time_s << ','
+               << r.wall_s << ',' << r.collisions << ',' << r.rss_peak_mib << ',' << r.rss_after_mib << ',' << r.heap_after_mib << ',' << r.stop_reason << '\n';
+  }
+  j["per_round"] = per_round;
+  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,cycle_cpu_ms,wall_ms,rss_mib,heap_mib\n";
+  for (const CycleRow& r : cycles) {
+    cycles_csv << r.round << ',' << r.sim_time_s << ',' << r.scans_total << ',' << r.scans << ',' << r.cycle_ms << ',' << r.cycle_cpu_ms << ',' << r.wall_ms
+               << ',' << r.rss_mib << ',' << r.heap_mib << '\n';
+  }
+  he::OutputFiles outputs;
+  const fs::path out(out_dir);
+  outputs.add((out / "soak_cycles.csv").string(), cycles_csv.str());
+  outputs.add((out / "soak_rounds.csv").string(), rounds_csv.str());
+  outputs.add((out / "soak.json").string(), j.dump(2) + "\n");
+  outputs.commit();
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-soak: re-explore one map in one process until N scans; cycle time and memory, first vs last 10 %"};
   app.set_version_flag("--version", std::string("hilbert-soak ") + he::versionString());
@@ -164,6 +257,7 @@ int run(int argc, char** argv) {
   const double steps_per_scan = 1.0 / (cfg.sim.scan_rate_hz * cfg.sim.dt_s);
   const auto wall0 = Clock::now();
   const auto wallS = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
+  const std::function<bool()> past_budget = [&] { return max_wall_s > 0.0 && wallS() > max_wall_s; };
   const double rss_start = residentMiB();
   std::vector<CycleRow> cycles;
   // At most a cycle per simulator step: reserved so that growing it never copies (its pages are
@@ -179,53 +273,7 @@ int run(int argc, char** argv) {
     const std::size_t this_round = round_scans > 0 ? std::min(left, round_scans) : left;
     // The step at which the simulator takes the round's last scan (scans at steps 0, k, 2k, ...).
     c.max_steps = static_cast<std::size_t>(std::ceil(static_cast<double>(this_round - 1) * steps_per_scan)) + 1;
-    RoundRow round;
-    round.round = rounds.size();
-    round.seed = c.seed;
-    const auto round0 = Clock::now();
-    {
-      he::Mission mission(world, c);
-      auto last = Clock::now();
-      std::size_t last_scans = 0;
-      const auto on_cycle = [&](const he::Mission& m) {
-        const auto now = Clock::now();
-        CycleRow row;
-        row.round = round.round;
-        row.sim_time_s = m.sim().timeS();
-        row.scans = m.sim().scanCount() - last_scans;
-        row.scans_total = scans_total + m.sim().scanCount();
-        row.cycle_ms = m.explorer().cycles().back().totalMs();
-        row.cycle_cpu_ms = m.explorer().cycles().back().cpu_ms;
-        row.wall_ms = std::chrono::duration<double, std::milli>(now - last).count();
-        row.rss_mib = residentMiB();
-        row.heap_mib = heapMiB();
-        round.rss_peak_mib = std::max(round.rss_peak_mib, row.rss_mib);
-        cycles.push_back(row);
-        last = now;
-        last_scans = m.sim().scanCount();
-        round.scans = m.sim().scanCount();
-        round.collisions = m.sim().collisionCount();
-        round.coverage = m.sim().coverageFraction();
-        round.sim_time_s = m.sim().timeS();
-        ++round.cycles;
-        if (max_wall_s > 0.0 && wallS() > max_wall_s) throw OutOfTime{};
-      };
-      try {
-        const he::MissionResult r = mission.run(on_cycle);
-        round.scans = r.scans;
-        round.collisions = r.collisions;
-        round.coverage = r.final_coverage;
-        round.sim_time_s = r.time_s;
-        round.stop_reason = r.stop_reason;
-      } catch (const OutOfTime&) {
-        round.stop_reason = "max_wall";
-        out_of_time = true;
-      }
-    }
-    round.wall_s = std::chrono::duration<double>(Clock::now() - round0).count();
-    malloc_trim(0);
-    round.rss_after_mib = residentMiB();
-    round.heap_after_mib = heapMiB();
+    RoundRow round = runRound(world, c, rounds.size(), scans_total, past_budget, cycles, out_of_time);
     scans_total += round.scans;
     collisions += round.collisions;
     if (!quiet) {
@@ -237,7 +285,6 @@ int run(int argc, char** argv) {
     if (round.scans == 0) throw std::runtime_error("a round took no scans: the soak cannot make progress");
   }
 
-  const double total = static_cast<double>(scans_total);
   nlohmann::json j;
   j["map"] = fs::path(map_path).stem().string();
   j["planner"] = cfg.planner;
@@ -245,39 +292,11 @@ int run(int argc, char** argv) {
   j["scans_wanted"] = scans_wanted;
   j["round_scans"] = round_scans;
   j["same_seed"] = same_seed;
-  // The soak's own per-cycle records, which the resident size includes (they grow with the run).
-  j["records_mib"] = static_cast<double>(cycles.size() * sizeof(CycleRow)) / (1024.0 * 1024.0);
-  j["scans"] = scans_total;
   j["stopped_by"] = out_of_time ? "max_wall" : "scans";
-  j["rounds"] = rounds.size();
-  j["cycles"] = cycles.size();
   j["collisions"] = collisions;
   j["wall_s"] = wallS();
   j["rss_mib_start"] = rss_start;
-  j["first_10pct"] = window(cycles, 0.0, 0.1 * total);
-  j["last_10pct"] = window(cycles, 0.9 * total, total);
-  nlohmann::json per_round = nlohmann::json::array();
-  std::ostringstream rounds_csv, cycles_csv;
-  rounds_csv << "round,seed,scans,cycles,coverage,sim_time_s,wall_s,collisions,rss_peak_mib,rss_after_mib,heap_after_mib,stop_reason\n";
-  for (const RoundRow& r : rounds) {
-    per_round.push_back({{"round", r.round}, {"seed", r.seed}, {"scans", r.scans}, {"coverage", r.coverage},
-                         {"collisions", r.collisions}, {"rss_peak_mib", r.rss_peak_mib}, {"rss_after_mib", r.rss_after_mib}, {"heap_after_mib", r.heap_after_mib},
-                         {"wall_s", r.wall_s}, {"stop_reason", r.stop_reason}});
-    rounds_csv << r.round << ',' << r.seed << ',' << r.scans << ',' << r.cycles << ',' << r.coverage << ',' << r.sim_time_s << ','
-               << r.wall_s << ',' << r.collisions << ',' << r.rss_peak_mib << ',' << r.rss_after_mib << ',' << r.heap_after_mib << ',' << r.stop_reason << '\n';
-  }
-  j["per_round"] = per_round;
-  cycles_csv << "round,sim_time_s,scans_total,scans,cycle_ms,cycle_cpu_ms,wall_ms,rss_mib,heap_mib\n";
-  for (const CycleRow& r : cycles) {
-    cycles_csv << r.round << ',' << r.sim_time_s << ',' << r.scans_total << ',' << r.scans << ',' << r.cycle_ms << ',' << r.cycle_cpu_ms << ',' << r.wall_ms
-               << ',' << r.rss_mib << ',' << r.heap_mib << '\n';
-  }
-  he::OutputFiles outputs;
-  const fs::path out(out_dir);
-  outputs.add((out / "soak_cycles.csv").string(), cycles_csv.str());
-  outputs.add((out / "soak_rounds.csv").string(), rounds_csv.str());
-  outputs.add((out / "soak.json").string(), j.dump(2) + "\n");
-  outputs.commit();
+  writeReport(out_dir, rounds, cycles, scans_total, j);
 
   const nlohmann::json& a = j["first_10pct"];
   const nlohmann::json& b = j["last_10pct"];
