@@ -9,6 +9,7 @@
 #include "hilbert_explorer/config_check.h"
 #include "hilbert_explorer/explore/beam_coverage.h"
 #include "hilbert_explorer/explore/driven_space.h"
+#include "hilbert_explorer/geometry/grid_traversal.h"
 
 namespace hilbert_explorer {
 
@@ -190,6 +191,21 @@ CellClass MapView::classAt(const Point2& q) const {
   const int ix = geometry_.cellX(q.x_m), iy = geometry_.cellY(q.y_m);
   if (!geometry_.contains(ix, iy)) return CellClass::kUnknown;
   return static_cast<CellClass>(class_.at<std::uint8_t>(iy, ix));
+}
+
+std::optional<double> MapView::castRay(const Point2& origin, double angle_rad, double max_range_m) const {
+  if (!(max_range_m >= 0.0) || !std::isfinite(max_range_m) || !std::isfinite(angle_rad)) {
+    throw std::invalid_argument("MapView::castRay: max_range_m and angle_rad must be finite, range >= 0");
+  }
+  const Point2 end{origin.x_m + max_range_m * std::cos(angle_rad), origin.y_m + max_range_m * std::sin(angle_rad)};
+  const auto occupied = static_cast<std::uint8_t>(CellClass::kOccupied);
+  std::optional<double> hit;
+  traverseGrid(geometry_, origin, end, [&](int ix, int iy, double t_enter, double) {
+    if (class_.at<std::uint8_t>(iy, ix) != occupied) return true;
+    hit = t_enter;
+    return false;
+  });
+  return hit;
 }
 
 double MapView::clearanceM(const Point2& q) const {

@@ -8,7 +8,6 @@
 
 #include "explorer_ties.h"
 #include "hilbert_explorer/explore/map_view.h"
-#include "hilbert_explorer/geometry/grid_traversal.h"
 
 namespace hilbert_explorer {
 namespace {
@@ -83,19 +82,9 @@ bool IntegrationGate::due(const Pose2& s) const {
 
 std::vector<std::size_t> noReturnBeamsThroughWalls(const LaserScan& scan, const MapView& view, double length_m) {
   std::vector<std::size_t> out;
-  const Pose2& T = scan.T_map_sensor;
-  const GridGeometry& g = view.geometry();
-  const cv::Mat& classes = view.classes();
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     if (!scan.isNoReturn(i) || !std::isfinite(scan.ranges_m[i])) continue;
-    const double a = scan.beamAngleInMapRad(i);
-    const Point2 end{T.x_m + length_m * std::cos(a), T.y_m + length_m * std::sin(a)};
-    bool wall = false;
-    traverseGrid(g, T.position(), end, [&](int ix, int iy, double, double) {
-      wall = classes.at<std::uint8_t>(iy, ix) == static_cast<std::uint8_t>(CellClass::kOccupied);
-      return !wall;
-    });
-    if (wall) out.push_back(i);
+    if (view.castRay(scan.T_map_sensor.position(), scan.beamAngleInMapRad(i), length_m)) out.push_back(i);
   }
   return out;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "explore/explore_worlds.h"
@@ -91,6 +92,41 @@ TEST_F(ClosedRoom, DiscCheckEqualsTheBruteForceOracle) {
     }
   }
   EXPECT_GT(safe, 1000u);  // both answers are exercised
+}
+
+// castRay on the estimated map against a dense-sampling oracle: the first occupied cell met when
+// walking the ray in steps much finer than a cell (the entry distance agrees within a step).
+TEST_F(ClosedRoom, CastRayMeetsTheFirstOccupiedCellAsDenseSamplingDoes) {
+  constexpr double kStepM = 1e-3;
+  constexpr double kRangeM = 6.0;
+  const he::GridGeometry& g = view.geometry();
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> ux(1.0, 7.6), uy(1.0, 5.6), ua(-he::kPi, he::kPi);
+  std::size_t hits = 0;
+  for (int k = 0; k < 300; ++k) {
+    const he::Point2 o{ux(rng), uy(rng)};
+    const double a = ua(rng);
+    std::optional<double> oracle;
+    for (double t = 0.0; t <= kRangeM; t += kStepM) {
+      const he::Point2 q{o.x_m + t * std::cos(a), o.y_m + t * std::sin(a)};
+      const int ix = g.cellX(q.x_m), iy = g.cellY(q.y_m);
+      if (!g.contains(ix, iy)) break;
+      if (view.classes().at<std::uint8_t>(iy, ix) == static_cast<std::uint8_t>(he::CellClass::kOccupied)) {
+        oracle = t;
+        break;
+      }
+    }
+    const std::optional<double> got = view.castRay(o, a, kRangeM);
+    ASSERT_EQ(got.has_value(), oracle.has_value()) << o.x_m << " " << o.y_m << " a " << a;
+    if (got) {
+      EXPECT_NEAR(*got, *oracle, kStepM) << o.x_m << " " << o.y_m << " a " << a;
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 200u);  // from inside a closed room within 6 m most rays meet a wall
+  EXPECT_EQ(view.castRay({4.0, 3.0}, 0.0, 1.0), std::nullopt);  // open floor within 1 m
+  EXPECT_THROW(view.castRay({4.0, 3.0}, std::nan(""), 1.0), std::invalid_argument);
+  EXPECT_THROW(view.castRay({4.0, 3.0}, 0.0, -1.0), std::invalid_argument);
 }
 
 TEST(MapView, AnOpeningMakesOneFrontierAndWallsNone) {

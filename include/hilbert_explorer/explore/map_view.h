@@ -51,6 +51,7 @@
 /// O(cells of the map's extent) (block copies, one distance transform).
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -151,6 +152,13 @@ class MapView {
 
   /// Class of the cell holding a point (kUnknown outside the view).
   CellClass classAt(const Point2& p) const;
+  /// Distance from `origin` (map frame) along heading `angle_rad` to the entry of the first
+  /// kOccupied cell, by exact grid traversal (geometry/grid_traversal.h, as the simulator's laser
+  /// casts on the ground truth); nullopt if there is none within `max_range_m` or the ray leaves
+  /// the view first. 0 if the origin's cell is occupied. Unknown cells let the ray through.
+  /// O(cells crossed). Throws std::invalid_argument for a non-finite angle or a negative or
+  /// non-finite range.
+  std::optional<double> castRay(const Point2& origin, double angle_rad, double max_range_m) const;
   /// Whether a disc of config().safetyRadiusM() centred at `c` overlaps no blocked cell and lies
   /// inside the view (exact disc-square test; O(1) away from obstacles through the distance field).
   bool isSafe(const Point2& c) const { return isSafe(c, config_.safetyRadiusM()); }
