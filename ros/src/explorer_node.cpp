@@ -1,9 +1,10 @@
 #include "hilbert_explorer_ros/explorer_node.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <std_msgs/String.h>
@@ -455,31 +456,38 @@ void ExplorerNode::setStatus(const std::string& status) {
 
 void ExplorerNode::writeStats() const {
   const ScanCounts& c = counts_;
-  std::ostringstream os;
-  os.precision(6);
-  os << "{\n  \"planner\": \"" << config_.mission.planner << "\",\n  \"explore\": " << (config_.explore ? "true" : "false")
-     << ",\n  \"scans_received\": " << c.received << ",\n  \"scans_integrated\": " << c.integrated
-     << ",\n  \"scans_skipped_by_motion_rule\": " << c.skipped_by_motion_rule << ",\n  \"scans_superseded\": " << c.superseded
-     << ",\n  \"scans_out_of_order\": " << c.out_of_order << ",\n  \"scans_invalid\": " << c.invalid
-     << ",\n  \"scans_without_tf\": " << c.no_tf << ",\n  \"scans_stale\": " << c.stale
-     << ",\n  \"lockstep_steps\": " << steps_received_ << ",\n  \"lockstep_steps_repeated\": " << steps_repeated_
-     << ",\n  \"latency_ms\": {\"count\": " << latency_ms_.size() << ", \"median\": " << quantile(latency_ms_, 0.5)
-     << ", \"p90\": " << quantile(latency_ms_, 0.9) << ", \"p99\": " << quantile(latency_ms_, 0.99)
-     << ", \"max\": " << quantile(latency_ms_, 1.0) << "},\n  \"cycles\": " << explorer_.cycles().size()
-     << ",\n  \"cycle_ms\": {\"median\": " << quantile(plan_ms_, 0.5) << ", \"p99\": " << quantile(plan_ms_, 0.99)
-     << ", \"max\": " << quantile(plan_ms_, 1.0) << "},\n  \"finished\": " << (explorer_.finished() ? "true" : "false")
-     << ",\n  \"stop_reason\": \"" << explorer_.stopReason() << "\",\n  \"cycle_log\": [";
+  nlohmann::json j;
+  j["planner"] = config_.mission.planner;
+  j["explore"] = config_.explore;
+  j["scans_received"] = c.received;
+  j["scans_integrated"] = c.integrated;
+  j["scans_skipped_by_motion_rule"] = c.skipped_by_motion_rule;
+  j["scans_superseded"] = c.superseded;
+  j["scans_out_of_order"] = c.out_of_order;
+  j["scans_invalid"] = c.invalid;
+  j["scans_without_tf"] = c.no_tf;
+  j["scans_stale"] = c.stale;
+  j["lockstep_steps"] = steps_received_;
+  j["lockstep_steps_repeated"] = steps_repeated_;
+  j["latency_ms"] = {{"count", latency_ms_.size()},
+                     {"median", quantile(latency_ms_, 0.5)},
+                     {"p90", quantile(latency_ms_, 0.9)},
+                     {"p99", quantile(latency_ms_, 0.99)},
+                     {"max", quantile(latency_ms_, 1.0)}};
+  j["cycles"] = explorer_.cycles().size();
+  j["cycle_ms"] = {{"median", quantile(plan_ms_, 0.5)}, {"p99", quantile(plan_ms_, 0.99)}, {"max", quantile(plan_ms_, 1.0)}};
+  j["finished"] = explorer_.finished();
+  j["stop_reason"] = explorer_.stopReason();
   // One entry per planning cycle: the explorer's time, the pose it planned from, what it decided.
   const auto& cycles = explorer_.cycles();
-  os.precision(9);
+  nlohmann::json log = nlohmann::json::array();
   for (std::size_t i = 0; i < cycles.size(); ++i) {
     const hilbert_explorer::Pose2 p = i < cycle_poses_.size() ? cycle_poses_[i] : hilbert_explorer::Pose2{};
-    os << (i == 0 ? "\n" : ",\n") << "    {\"time_s\": " << cycles[i].time_s << ", \"x_m\": " << p.x_m << ", \"y_m\": " << p.y_m
-       << ", \"theta_rad\": " << p.theta_rad << ", \"scans\": " << cycles[i].scans << ", \"decision\": \""
-       << he::toString(cycles[i].decision) << "\", \"frontiers\": " << cycles[i].frontiers << "}";
+    log.push_back({{"time_s", cycles[i].time_s}, {"x_m", p.x_m}, {"y_m", p.y_m}, {"theta_rad", p.theta_rad},
+                   {"scans", cycles[i].scans}, {"decision", he::toString(cycles[i].decision)}, {"frontiers", cycles[i].frontiers}});
   }
-  os << (cycles.empty() ? "]\n}\n" : "\n  ]\n}\n");
-  hilbert_explorer::writeFileAtomic(config_.stats_path, os.str());
+  j["cycle_log"] = log;
+  hilbert_explorer::writeFileAtomic(config_.stats_path, j.dump(2) + "\n");
 }
 
 }  // namespace hilbert_explorer_ros

@@ -8,10 +8,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <mutex>
 #include <set>
 
 #include <geometry_msgs/Twist.h>
+#include <nlohmann/json.hpp>
 #include <nav_msgs/OccupancyGrid.h>
 #include <octomap/OcTree.h>
 #include <ros/ros.h>
@@ -138,6 +140,26 @@ TEST(SimExploration, ExploresTheRoomsMapThroughRos) {
   }
   EXPECT_GT(occupied, 100u);
   EXPECT_NEAR(z_max, kWallHeightM, 0.1 + 1e-6);
+
+  // The simulator's summary (the library's schema: mission/report.h's milestones), rewritten with
+  // the coverage topic: the 90 % milestone is set exactly when the coverage reached 90 %, and then
+  // lies no later than the path and time so far.
+  std::string summary_path;
+  ASSERT_TRUE(ros::NodeHandle("~").getParam("sim_summary", summary_path));
+  ros::Duration(1.0).sleep();  // one more coverage period: the file holds what the topic said
+  std::ifstream in(summary_path);
+  ASSERT_TRUE(in.good()) << summary_path;
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["seed"], 1);
+  EXPECT_GE(j["coverage"].get<double>(), kCoverageFraction);
+  EXPECT_EQ(j["collisions"], 0);
+  for (const char* k : {"path_m_90", "path_m_95", "path_m_99", "time_s_90", "time_s_95", "time_s_99"}) EXPECT_TRUE(j.contains(k)) << k;
+  const bool reached_90 = j["coverage"].get<double>() >= 0.9;
+  EXPECT_EQ(j["path_m_90"].is_number(), reached_90);
+  if (reached_90) {
+    EXPECT_LE(j["path_m_90"].get<double>(), j["path_m"].get<double>());
+    EXPECT_LE(j["time_s_90"].get<double>(), j["time_s"].get<double>());
+  }
 }
 
 }  // namespace
