@@ -37,7 +37,7 @@ PurePursuit::PurePursuit(std::vector<Point2> waypoints, const Config& config) : 
     if (!std::isfinite(path_[i].x_m) || !std::isfinite(path_[i].y_m)) {
       throw std::invalid_argument("PurePursuit: waypoint " + std::to_string(i) + " is not finite");
     }
-    if (i > 0) s += std::hypot(path_[i].x_m - path_[i - 1].x_m, path_[i].y_m - path_[i - 1].y_m);
+    if (i > 0) s += distance(path_[i], path_[i - 1]);
     cumulative_.push_back(s);
   }
 }
@@ -81,7 +81,7 @@ VelocityCommand PurePursuit::command(const Pose2& pose) {
     segment_ = best_j;
   }
   const Point2& goal = path_.back();
-  const double to_goal = std::hypot(goal.x_m - pose.x_m, goal.y_m - pose.y_m);
+  const double to_goal = distance(goal, pose.position());
   if (total - progress_m_ <= config_.lookahead_m && to_goal <= config_.goal_tolerance_m) {
     done_ = true;
     return {};
@@ -97,7 +97,7 @@ VelocityCommand PurePursuit::commandWithLookahead(const Pose2& pose, double look
 VelocityCommand PurePursuit::steerTo(const Pose2& pose, double lookahead_m) const {
   const double total = pathLengthM();
   const Point2& goal = path_.back();
-  const double to_goal = std::hypot(goal.x_m - pose.x_m, goal.y_m - pose.y_m);
+  const double to_goal = distance(goal, pose.position());
   const Point2 target = pointAt(std::min(progress_m_ + lookahead_m, total));
   const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
   const double dx = target.x_m - pose.x_m, dy = target.y_m - pose.y_m;

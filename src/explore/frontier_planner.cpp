@@ -118,7 +118,7 @@ PlanOutcome FrontierPlanner::plan(const PlanningContext& context) {
   const std::optional<FrontierGoal> goal = selectFrontierGoal(context, config_.scoring);
   if (!goal) return PlanOutcome::finished();
   if (cur && cur->goal && !context.currentBlocked() &&
-      std::hypot(goal->position.x_m - cur->goal->x_m, goal->position.y_m - cur->goal->y_m) <= config_.vanished_radius_m) {
+      distance(goal->position, *cur->goal) <= config_.vanished_radius_m) {
     planned_at_s_ = context.timeS();  // the same goal: the path stays (see the file comment)
     return PlanOutcome::keep();
   }

@@ -157,7 +157,7 @@ FrontierGoal PathSearch::approach(const Frontier& f, const Point2* toward) const
         double key = cost;
         if (toward) {
           const Point2 p = g.cellCentre(x, y);
-          key = std::hypot(p.x_m - toward->x_m, p.y_m - toward->y_m);
+          key = distance(p, *toward);
         }
         if (key < best) {
           best = key;

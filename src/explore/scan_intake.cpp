@@ -75,7 +75,7 @@ LaserScan ScanIntake::take(const LaserScan& measured) {
 
 bool IntegrationGate::due(const Pose2& s) const {
   if (!last_) return true;
-  const bool moved = std::hypot(s.x_m - last_->x_m, s.y_m - last_->y_m) >= min_travel_m_ - detail::kTieLengthM;
+  const bool moved = distance(s.position(), last_->position()) >= min_travel_m_ - detail::kTieLengthM;
   const bool turned = std::abs(wrapAngle(s.theta_rad - last_->theta_rad)) >= min_turn_rad_ - detail::kTieAngleRad;
   return moved || turned;
 }

@@ -20,7 +20,7 @@ bool StallWatch::stalled(const Pose2& pose, double time_s, const VelocityCommand
     watching_ = false;
     return false;
   }
-  if (!watching_ || std::hypot(pose.x_m - from_.x_m, pose.y_m - from_.y_m) >= config_.max_motion_m) {
+  if (!watching_ || distance(pose.position(), from_.position()) >= config_.max_motion_m) {
     watching_ = true;  // (re)start the watch here: the robot moves, or has just been told to
     since_s_ = time_s;
     from_ = pose;

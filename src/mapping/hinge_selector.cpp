@@ -51,7 +51,7 @@ double segmentDistance(const Point2& p, const Point2& a, const Point2& b) {
 
 // Distance from p to the convex CCW polygon `v` (0 inside), exact in double up to round-off.
 double distanceToConvex(const Point2& p, const std::vector<Point2>& v) {
-  if (v.size() == 1) return std::hypot(p.x_m - v[0].x_m, p.y_m - v[0].y_m);
+  if (v.size() == 1) return distance(p, v[0]);
   if (v.size() == 2) return segmentDistance(p, v[0], v[1]);
   bool inside = true;
   for (std::size_t k = 0; k < v.size() && inside; ++k) inside = cross(v[k], v[(k + 1) % v.size()], p) >= 0.0;
@@ -179,7 +179,7 @@ std::vector<Point2> convexHullCcw(const std::vector<Point2>& pts, const Point2& 
       double best = -1.0;
       for (std::size_t i = 0; i < hull.size(); ++i) {
         for (std::size_t j = i + 1; j < hull.size(); ++j) {
-          const double d = std::hypot(hull[i].x_m - hull[j].x_m, hull[i].y_m - hull[j].y_m);
+          const double d = distance(hull[i], hull[j]);
           if (d > best) {
             best = d;
             bi = i;
@@ -198,8 +198,8 @@ std::vector<Point2> convexHullCcw(const std::vector<Point2>& pts, const Point2& 
         for (std::size_t k = 0; k < hull.size() && hull.size() >= 3; ++k) {
           const Point2& prev = hull[(k + hull.size() - 1) % hull.size()];
           const Point2& next = hull[(k + 1) % hull.size()];
-          const double l1 = std::hypot(hull[k].x_m - prev.x_m, hull[k].y_m - prev.y_m);
-          const double l2 = std::hypot(next.x_m - hull[k].x_m, next.y_m - hull[k].y_m);
+          const double l1 = distance(hull[k], prev);
+          const double l2 = distance(next, hull[k]);
           if (cross(prev, hull[k], next) <= kStraightTurnRad * l1 * l2) {
             hull.erase(hull.begin() + static_cast<std::ptrdiff_t>(k));
             changed = true;
@@ -411,7 +411,7 @@ HingeSelection HingeSelector::select(const std::vector<LabelledPoint>& points, c
                                   " is beyond the hinge lattice's reach of +-" + std::to_string(max_abs_coordinate_m_) +
                                   " m");
     }
-    if (unlimited || std::hypot(p.x_m - origin.x_m, p.y_m - origin.y_m) <= config_.sensing_radius_m) {
+    if (unlimited || distance({p.x_m, p.y_m}, origin) <= config_.sensing_radius_m) {
       pts.push_back({p.x_m, p.y_m});
     } else {
       ++sel.excluded_points;
