@@ -150,12 +150,7 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
                             float* var_out, float* ent_out, const std::pair<int, int>* spans,
                             std::uint8_t* changed) const {
   // The steps below share the tile's frame (TileFrame); each says what it computes.
-  TileFrame f;
-  f.c0 = c0;
-  f.r0 = r0;
-  f.W = W;
-  f.H = H;
-  f.stride = stride;
+  TileFrame f{c0, r0, W, H, stride};
   if (!tileRows(f, spans)) return;
   Scratch& S = scratch();
   f.hh = static_cast<std::size_t>(H);

@@ -6,17 +6,15 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "hilbert_explorer/mapping/occupancy_octree.h"
+#include "apps/cli_support.h"
 #include "hilbert_explorer/mission/config_keys.h"
 
 namespace fs = std::filesystem;
@@ -24,33 +22,15 @@ namespace he = hilbert_explorer;
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
+using he::cli_test::CliRun;
+using he::cli_test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class HilbertExploreCli : public ::testing::Test {
+class HilbertExploreCli : public he::cli_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("he_explore_cli_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  HilbertExploreCli() : TempDirTest("he_explore_cli_") {}
   CliRun run(const std::string& args, const std::string& program = "hilbert-explore") const {
-    const std::string cmd = std::string(HE_APPS_BIN_DIR) + "/" + program + " " + args + " > " + (dir_ / "stdout.txt").string() +
-                            " 2> " + (dir_ / "stderr.txt").string();
-    const int rc = std::system(cmd.c_str());
-    return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(dir_ / "stdout.txt"), slurp(dir_ / "stderr.txt")};
+    return he::cli_test::runProgram(program, args, dir_);
   }
-  fs::path dir_;
   const std::string rooms_ = std::string(HE_PROJECT_DATA_DIR) + "/maps/rooms.yaml";
 };
 

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "apps/cli_support.h"
 #include "hilbert_explorer/io/carmen_log.h"
 
 namespace fs = std::filesystem;
@@ -23,28 +24,15 @@ namespace {
 
 constexpr double kMinCircleAuc = 0.95;
 
-struct CliRun {
-  int exit_code;
-  std::string err;
-};
+using he::cli_test::CliRun;
 
-CliRun runMap(const std::string& args, const fs::path& dir) {
-  const std::string err_file = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(HE_APPS_BIN_DIR) + "/hilbert-map " + args + " > " +
-                          (dir / "stdout.txt").string() + " 2> " + err_file;
-  const int rc = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
-}
+CliRun runMap(const std::string& args, const fs::path& dir) { return he::cli_test::runProgram("hilbert-map", args, dir); }
 
-class HilbertMapCli : public ::testing::Test {
+class HilbertMapCli : public he::cli_test::TempDirTest {
  protected:
+  HilbertMapCli() : TempDirTest("he_cli_") {}
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("he_cli_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     // A robot turning on the spot in a circular room of radius 3 m, 90 beams over 180 degrees.
     std::vector<he::LaserScan> scans;
     for (int k = 0; k < 40; ++k) {
@@ -65,8 +53,7 @@ class HilbertMapCli : public ::testing::Test {
     std::ofstream out(log_);
     he::writeCarmenLog(out, scans);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_, log_;
+  fs::path log_;
 };
 
 }  // namespace

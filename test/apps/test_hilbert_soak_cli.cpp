@@ -6,13 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
+
+#include "apps/cli_support.h"
 
 namespace fs = std::filesystem;
 
@@ -20,21 +18,9 @@ namespace {
 
 constexpr int kScans = 600;  // a few rounds of the rooms map at 300 scans a round, seconds of CPU
 
-struct CliRun {
-  int exit_code;
-  std::string err;
-};
+using hilbert_explorer::cli_test::CliRun;
 
-CliRun runSoak(const std::string& args, const fs::path& dir) {
-  const std::string err_file = (dir / "stderr.txt").string();
-  const std::string cmd = std::string(HE_APPS_BIN_DIR) + "/hilbert-soak " + args + " > " + (dir / "stdout.txt").string() +
-                          " 2> " + err_file;
-  const int rc = std::system(cmd.c_str());
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
-}
+CliRun runSoak(const std::string& args, const fs::path& dir) { return hilbert_explorer::cli_test::runProgram("hilbert-soak", args, dir); }
 
 std::size_t lines(const fs::path& file) {
   std::ifstream in(file);
@@ -43,15 +29,9 @@ std::size_t lines(const fs::path& file) {
   return n;
 }
 
-class HilbertSoakCli : public ::testing::Test {
+class HilbertSoakCli : public hilbert_explorer::cli_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("he_soak_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  HilbertSoakCli() : TempDirTest("he_soak_") {}
 };
 
 }  // namespace

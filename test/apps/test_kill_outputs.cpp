@@ -25,6 +25,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "apps/cli_support.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/mapping/occupancy_octree.h"
 #include "hilbert_explorer/mapping/sparse_bhm.h"
@@ -157,14 +158,9 @@ struct Program {
   std::vector<std::string> expected;                                 // files a whole run writes there
 };
 
-class KilledWhileWriting : public ::testing::Test {
+class KilledWhileWriting : public hilbert_explorer::cli_test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("he_kill_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  KilledWhileWriting() : TempDirTest("he_kill_") {}
 
   // A whole run (timed), then kKills seeded kills into one folder, then a rerun into it.
   void killAndRerun(const Program& p, std::mt19937_64& rng) {
@@ -235,8 +231,6 @@ class KilledWhileWriting : public ::testing::Test {
     for (const std::string& why : after.problems) ADD_FAILURE() << p.binary << " rerun: " << why;
     EXPECT_EQ(after.temporaries, 0u) << "the rerun removes what the killed runs left";
   }
-
-  fs::path dir_;
 };
 
 TEST_F(KilledWhileWriting, HilbertExploreLeavesOnlyWholeFilesAndRerunsCleanly) {
