@@ -1,5 +1,5 @@
 # Each apps/<name>/main.cpp (plus any other .cpp beside it) is one installed command-line program.
-# apps/common/ is the small library of what several programs share (reports, tables, plots).
+# apps/common/ is the small library of what several programs share (their command-line options).
 file(GLOB HE_APPS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(he_apps_common STATIC ${HE_APPS_COMMON_SOURCES})
 target_include_directories(he_apps_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)

@@ -23,7 +23,8 @@
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <!-- The core library (find_package(hilbert_explorer)), installed from the repository root; it
-       brings Eigen, OpenCV, yaml-cpp, FCL and OctoMap. Not a catkin package. -->
+       brings Eigen, OpenCV, yaml-cpp, FCL, OctoMap and nlohmann_json (the nodes' reports use the
+       last directly, through the core's public dependency). Not a catkin package. -->
   <build_depend>liboctomap-dev</build_depend>
 
   <exec_depend>rviz</exec_depend>

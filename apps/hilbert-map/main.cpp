@@ -285,8 +285,10 @@ int run(int argc, char** argv) {
     bar.finish();
     rt.emplace(std::move(*r.map));
     map.emplace(rt->bhm());
-    bounds.add(r.data_min.x_m, r.data_min.y_m);
-    bounds.add(r.data_max.x_m, r.data_max.y_m);
+    if (r.scans_mapped > 0) {  // else the box is empty (min > max): nothing to draw, said below
+      bounds.add(r.data_min.x_m, r.data_min.y_m);
+      bounds.add(r.data_max.x_m, r.data_max.y_m);
+    }
     summary.update(logSummary(r, *rt, run_cfg, hinges_mode, holdout_points, dump_test_path, outputs));
     summary["log"] = carmen;
     summary["log_lines_skipped_malformed"] = log.skipped_malformed;

@@ -44,7 +44,7 @@ std::vector<Point2> samplePath(const std::vector<Point2>& path, double s0, doubl
   return out;
 }
 
-// The parts' settings, from the explorer's (one flat table of keys: config_keys.h).
+// The parts' settings, from the explorer's (one flat table of keys: mission/config_keys.h).
 ObstacleMemory::Config obstacleMemoryConfig(const Explorer::Config& c) {
   ObstacleMemory::Config o;
   o.cell_m = c.map.map.resolution_m;

@@ -137,12 +137,12 @@ void SparseBhm::predictBlock(const GridGeometry& grid, int col_begin, int row_be
 }
 
 // The frame of one predictTile call: the tile (c0, r0, W x H cells, output row stride), its cells'
-// columns [cmin, cmax) (Wc = wc of them), the hinge window [I0, I1] x [J0, J1] (Ww x Hw), the
-// longest column band Kt = kt, the padded table width ws and one table plane (kt x ws).
+// columns [cmin, cmax) (wc of them), the hinge window [I0, I1] x [J0, J1] (Ww x Hw), the longest
+// column band Kt, the padded table width ws and one table plane (Kt x ws).
 struct SparseBhm::TileFrame {
   int c0 = 0, r0 = 0, W = 0, H = 0, stride = 0;
-  int cmin = 0, cmax = 0, Wc = 0, Kt = 0;
-  std::size_t wc = 0, kt = 0, ws = 0, hh = 0, Ww = 0, Hw = 0, plane = 0;
+  int cmin = 0, cmax = 0, Kt = 0;
+  std::size_t wc = 0, ws = 0, Ww = 0, Hw = 0, plane = 0;
   std::int32_t I0 = INT32_MAX, I1 = INT32_MIN, J0 = INT32_MAX, J1 = INT32_MIN;
 };
 
@@ -153,12 +153,10 @@ void SparseBhm::predictTile(const GridGeometry& grid, int c0, int r0, int W, int
   TileFrame f{c0, r0, W, H, stride};
   if (!tileRows(f, spans)) return;
   Scratch& S = scratch();
-  f.hh = static_cast<std::size_t>(H);
-  grow(S.j_lo, f.hh);
-  grow(S.j_hi, f.hh);
+  grow(S.j_lo, static_cast<std::size_t>(H));
+  grow(S.j_hi, static_cast<std::size_t>(H));
   tileBands(f, grid);
   if (changed != nullptr && !tileChangedCells(f, grid, changed)) return;
-  f.kt = static_cast<std::size_t>(f.Kt);
   tileColumnFactors(f, grid);
   tileRowFactors(f, grid);
   tileHingeWindow(f);
@@ -204,7 +202,6 @@ void SparseBhm::tileBands(TileFrame& f, const GridGeometry& grid) const {
   const auto H = f.H;
   const auto cmin = f.cmin;
   const auto cmax = f.cmax;
-  auto& Wc = f.Wc;
   auto& Kt = f.Kt;
   auto& wc = f.wc;
   auto& I0 = f.I0;
@@ -213,7 +210,7 @@ void SparseBhm::tileBands(TileFrame& f, const GridGeometry& grid) const {
   auto& J1 = f.J1;
   // Lattice bands of the columns [cmin, cmax) and of the rows with cells: the tile's hinge window
   // [J0, J1] x [I0, I1].
-  Wc = cmax - cmin;  // table column c is tile column cmin + c
+  const int Wc = cmax - cmin;  // table column c is tile column cmin + c
   wc = static_cast<std::size_t>(Wc);
   grow(S.i_lo, wc);
   grow(S.i_hi, wc);
@@ -318,7 +315,7 @@ void SparseBhm::tileColumnFactors(TileFrame& f, const GridGeometry& grid) const 
   const auto cmin = f.cmin;
   const auto Kt = f.Kt;
   const auto wc = f.wc;
-  const auto kt = f.kt;
+  const auto kt = static_cast<std::size_t>(f.Kt);
   auto& ws = f.ws;
   const auto I0 = f.I0;
   // 1. Columns: x factors exp(-g dx^2) from the expression predict() uses, sorted descending.
@@ -375,7 +372,7 @@ void SparseBhm::tileRowFactors(const TileFrame& f, const GridGeometry& grid) con
   const double g = config_.gamma;
   const auto r0 = f.r0;
   const auto H = f.H;
-  const auto hh = f.hh;
+  const auto hh = static_cast<std::size_t>(f.H);
   // 2. Rows: y factors.
   grow(S.ey, hh * kMaxNeighbourhoodSide);
   for (int k = 0; k < H; ++k) {
@@ -436,7 +433,7 @@ void SparseBhm::tilePrefixSums(TileFrame& f) const {
   const bool bias = config_.use_bias;
   const auto H = f.H;
   const auto cmin = f.cmin;
-  const auto kt = f.kt;
+  const auto kt = static_cast<std::size_t>(f.Kt);
   const auto ws = f.ws;
   const auto Ww = f.Ww;
   const auto Hw = f.Hw;
@@ -514,7 +511,7 @@ void SparseBhm::tileCells(const TileFrame& f, float* p_out, float* var_out, floa
   const auto H = f.H;
   const auto stride = f.stride;
   const auto cmin = f.cmin;
-  const auto kt = f.kt;
+  const auto kt = static_cast<std::size_t>(f.Kt);
   const auto ws = f.ws;
   const auto plane = f.plane;
   const auto J0 = f.J0;

@@ -7,12 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "apps/cli_support.h"
 #include "hilbert_explorer/io/carmen_log.h"
@@ -130,6 +127,8 @@ TEST_F(HilbertMapCli, BadInputGivesOneLineErrorAndNonZeroExit) {
       {"--carmen " + log_.string() + out + " --baselines --baseline-resolution 0", "--baseline-resolution"},
       {"--carmen " + log_.string() + out + " --holdout-blocks -0.5", "--holdout-blocks"},
       {"--carmen " + log_.string() + out + " --map-resolution 0.5", "resolution"},
+      // Every scan held out (one block of 40): no map to draw (found in review).
+      {"--carmen " + log_.string() + out + " --holdout-blocks 0.99", "no data"},
   };
   for (const auto& c : cases) {
     const CliRun r = runMap(c.args, dir_);

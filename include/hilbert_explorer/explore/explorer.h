@@ -1,7 +1,7 @@
 #pragma once
 /// \file explorer.h
 /// The exploration loop, independent of what drives it: scans (with their sensor pose) and the
-/// robot pose go in, velocity commands come out. The simulator (mission.h) is one driver, the ROS
+/// robot pose go in, velocity commands come out. The simulator (mission/mission.h) is one driver, the ROS
 /// node the other; planners see neither.
 ///
 /// ## The parts

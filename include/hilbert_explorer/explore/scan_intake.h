@@ -24,7 +24,7 @@ namespace hilbert_explorer {
 class MapView;
 
 /// What the explorer saw of the scans it received (all of them, integrated or not): what a
-/// driver's faults look like from here (faults.h injects them in the simulator).
+/// driver's faults look like from here (mission/faults.h injects them in the simulator).
 struct ScanHealth {
   std::size_t scans = 0;                   ///< received
   std::size_t beams = 0;                   ///< received, over all scans

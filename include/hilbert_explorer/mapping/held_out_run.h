@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -59,7 +60,7 @@ struct HeldOutRunResult {
   std::vector<std::uint8_t> labels;
   std::vector<double> p_bhm, variance_bhm, p_fused, p_log_odds, p_octomap;
   /// ROC-AUC of each map at the test points (NaN: no test points, or one class only).
-  double auc_bhm = 0.0, auc_fused = 0.0;
+  double auc_bhm = std::numeric_limits<double>::quiet_NaN(), auc_fused = std::numeric_limits<double>::quiet_NaN();
   std::optional<double> auc_log_odds, auc_octomap;
 };
 
@@ -67,7 +68,7 @@ struct HeldOutRunResult {
 using HeldOutProgress = std::function<void(std::size_t, std::size_t, double)>;
 
 /// Runs the protocol over `scans` in order (see the file comment). Throws std::invalid_argument for
-/// a bad config or no scans.
+/// a bad config, no scans, or (with baselines) no usable beam or a baseline grid over 2e8 cells.
 HeldOutRunResult runHeldOut(const std::vector<LaserScan>& scans, const HeldOutRunConfig& config,
                             const HeldOutProgress& progress = {});
 

@@ -4,7 +4,7 @@
 /// with its scans and the robot pose, applies its commands, and measures what the field reports:
 /// ground-truth coverage (observed explorable cells / explorable cells) against path length and
 /// time, the distance and time to 90 / 95 / 99 % coverage, collisions, and the cost of each
-/// planning cycle. The only part of explore/ that knows the simulator.
+/// planning cycle. Here, in mission/, and not in explore/: the exploration loop knows no simulator.
 ///
 /// Stops (`stop_reason`): "coverage_target" (ground-truth coverage reached `coverage_target`),
 /// "no_frontiers" / "stuck" (the explorer's own end), "max_time" (simulated seconds), "max_steps".

@@ -1,8 +1,9 @@
 #pragma once
 /// \file report.h
 /// The project's result schema: a mission's summary.json, its CSV files, the results.csv row it
-/// contributes (the same key names in both) and the Markdown table of a sweep. hilbert-explore,
-/// hilbert-bench and hilbert-soak write through it; hilbert-bench --collect reads summaries back.
+/// contributes (the same key names in both) and the Markdown table of a sweep. hilbert-explore and
+/// hilbert-bench write through it, the ROS simulator node its milestones; hilbert-bench --collect
+/// reads summaries back. (hilbert-soak's soak.json is a report of its own: rounds and memory.)
 #include <nlohmann/json.hpp>
 
 #include <optional>

@@ -47,7 +47,7 @@ class LaserScanner {
     double dropout_probability = 0.0;               ///< in [0, 1]
     /// A beam that leaves the map within range hits its border (the world ends there) instead of
     /// returning nothing. Off by default (a map's outside is open space for the laser); exploration
-    /// missions turn it on (mission.h), so the explorer never sees free space where the robot
+    /// missions turn it on (mission/mission.h), so the explorer never sees free space where the robot
     /// cannot go.
     bool border_is_solid = false;
     std::uint64_t seed = 1;
