@@ -89,13 +89,16 @@ HeldOutPoints::HeldOutPoints() : HeldOutPoints(Config()) {}
 
 HeldOutPoints::HeldOutPoints(const Config& config) : config_(config) { config_.validate(); }
 
-std::vector<LabelledPoint> HeldOutPoints::operator()(const std::vector<UsableBeam>& beams,
-                                                     std::uint64_t scan_index) const {
+std::vector<LabelledPoint> HeldOutPoints::operator()(const std::vector<UsableBeam>& beams, std::uint64_t scan_index,
+                                                     std::vector<double>* end_distance_m) const {
   std::vector<LabelledPoint> out;
   out.reserve(beams.size() * 4);
   std::uint64_t state = streamState(config_.seed, scan_index);  // the scan's own stream
   for (const UsableBeam& b : beams) {
-    if (b.hit) out.push_back({b.end.x_m, b.end.y_m, true});
+    if (b.hit) {
+      out.push_back({b.end.x_m, b.end.y_m, true});
+      if (end_distance_m != nullptr) end_distance_m->push_back(0.0);
+    }
     if (!(b.length_m > 0.0)) continue;
     const double n_real = std::floor(b.length_m / config_.free_spacing_m);
     const int n = n_real < 1.0 ? 1 : static_cast<int>(std::min(n_real, 1e7));
@@ -105,6 +108,7 @@ std::vector<LabelledPoint> HeldOutPoints::operator()(const std::vector<UsableBea
       const double t = config_.placement == HoldoutPlacement::kRandom ? b.length_m * uniformOpen01(state)
                                                                        : b.length_m * (k + 0.5) / n;
       out.push_back({b.origin.x_m + t * ux, b.origin.y_m + t * uy, false});
+      if (end_distance_m != nullptr) end_distance_m->push_back(distance(Point2{out.back().x_m, out.back().y_m}, b.end));
     }
   }
   return out;

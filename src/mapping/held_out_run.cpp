@@ -76,17 +76,8 @@ HeldOutRunResult runHeldOut(const std::vector<LaserScan>& scans, const HeldOutRu
     const LaserScan& scan = scans[k];
     if (held[k]) {
       const std::vector<UsableBeam> beams = to_points.usableBeams(scan);
-      const std::vector<LabelledPoint> tp = to_test_points(beams, k);
+      const std::vector<LabelledPoint> tp = to_test_points(beams, k, &out.test_end_distance_m);
       out.test_points.insert(out.test_points.end(), tp.begin(), tp.end());
-      std::size_t i = 0;  // walk the points in HeldOutPoints' order: the hit, then the free points
-      for (const auto& b : beams) {
-        if (b.hit) out.test_end_distance_m.push_back(0.0), ++i;
-        if (!(b.length_m > 0.0)) continue;
-        const double n_real = std::floor(b.length_m / config.points.free_spacing_m);
-        const int nf = n_real < 1.0 ? 1 : static_cast<int>(std::min(n_real, 1e7));
-        for (int f = 0; f < nf; ++f, ++i) out.test_end_distance_m.push_back(distance(Point2{tp[i].x_m, tp[i].y_m}, b.end));
-      }
-      if (i != tp.size()) throw std::logic_error("runHeldOut: held-out points out of step with their beams");
       if (progress) progress(k + 1, n, 0.0);
       continue;
     }

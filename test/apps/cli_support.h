@@ -21,9 +21,9 @@ struct CliRun {
   std::string out, err;
 };
 
-/// The whole file, "" if it cannot be read.
+/// The whole file, byte for byte; "" if it cannot be read.
 inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
+  std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -47,12 +47,7 @@ constexpr int kKills = 8;
 constexpr double kWritePhaseJitterMs = 40.0;  // after the folder appears: inside the commit
 constexpr double kPollMs = 0.5;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using hilbert_explorer::cli_test::slurp;
 
 bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;

@@ -154,6 +154,32 @@ TEST(HeldOutPoints, RandomPointsAreUniformOnTheBeamsAndReachTheHit) {
   EXPECT_GT(within_10cm_of_hit, 50u);
 }
 
+// The distances to the beams' ends come out beside the points, one each, in the same order: 0 for
+// a hit, length - t for a free point at t along its beam; the points are those of the plain call.
+TEST(HeldOutPoints, EndDistancesMatchThePointsOneForOne) {
+  const auto beams = fan(500);
+  const he::HeldOutPoints held;
+  std::vector<double> end_m{-1.0};  // appended to, not replaced
+  const auto pts = held(beams, 3, &end_m);
+  const auto plain = held(beams, 3);
+  ASSERT_EQ(pts.size(), plain.size());
+  ASSERT_EQ(end_m.size(), pts.size() + 1);
+  std::size_t k = 0;
+  for (const auto& b : beams) {
+    if (b.hit) {
+      EXPECT_EQ(end_m[k + 1], 0.0);
+      ++k;
+    }
+    const int n = std::max(1, static_cast<int>(std::floor(b.length_m / 2.0)));
+    for (int f = 0; f < n; ++f, ++k) {
+      EXPECT_EQ(pts[k].x_m, plain[k].x_m);
+      const double t = std::hypot(pts[k].x_m - b.origin.x_m, pts[k].y_m - b.origin.y_m);
+      EXPECT_NEAR(end_m[k + 1], b.length_m - t, kOnBeamTol);
+    }
+  }
+  EXPECT_EQ(k, pts.size());
+}
+
 TEST(HeldOutPoints, RandomPointsAreReproducibleAndPerScan) {
   const auto beams = fan(200);
   he::HeldOutPoints::Config c;

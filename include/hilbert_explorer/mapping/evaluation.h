@@ -64,8 +64,10 @@ class HeldOutPoints {
   explicit HeldOutPoints(const Config& config);
 
   /// Test points of one held-out scan's beams; `scan_index` (its index in the log) selects the
-  /// scan's own random stream.
-  std::vector<LabelledPoint> operator()(const std::vector<UsableBeam>& beams, std::uint64_t scan_index) const;
+  /// scan's own random stream. With `end_distance_m`, also each point's distance to its beam's end
+  /// (0 for a hit), metres, in the same order (appended).
+  std::vector<LabelledPoint> operator()(const std::vector<UsableBeam>& beams, std::uint64_t scan_index,
+                                        std::vector<double>* end_distance_m = nullptr) const;
 
   const Config& config() const { return config_; }
 
