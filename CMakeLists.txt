@@ -44,22 +44,26 @@ find_package(fcl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(HilbertExplorerOpenCV)
 
-# ---- the library ---------------------------------------------------------------------------------
-add_library(hilbert_explorer src/version.cpp)
-add_library(hilbert_explorer::hilbert_explorer ALIAS hilbert_explorer)
-target_compile_features(hilbert_explorer PUBLIC cxx_std_17)
-set_target_properties(hilbert_explorer PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
-target_include_directories(hilbert_explorer PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# octomap's CMake config gives variables, not targets.
-target_include_directories(hilbert_explorer SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(hilbert_explorer
-  PUBLIC Eigen3::Eigen hilbert_explorer_deps::opencv nlohmann_json::nlohmann_json
-  PRIVATE ${OCTOMAP_LIBRARIES} yaml-cpp fcl)
-he_set_warnings(hilbert_explorer)
-set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS HE_VERSION_STRING="${PROJECT_VERSION}")
+# ---- the library: one static library per floor, the umbrella over them --------------------------
+# Floors, lowest first (docs/contributing.md): base (the top-level headers, geometry/, io/,
+# control/), planning/ (header-only), mapping/, sim/, explore/, mission/, viz/. Each links only the
+# floors below it; src/CMakeLists.txt builds a link check per floor, so an include that runs back
+# up a floor fails the build. hilbert_explorer::hilbert_explorer is the umbrella users link.
+function(he_floor_library name)
+  add_library(hilbert_explorer_${name} ${ARGN})
+  add_library(hilbert_explorer::${name} ALIAS hilbert_explorer_${name})
+  target_compile_features(hilbert_explorer_${name} PUBLIC cxx_std_17)
+  set_target_properties(hilbert_explorer_${name} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
+                                                             EXPORT_NAME ${name})
+  target_include_directories(hilbert_explorer_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  he_set_warnings(hilbert_explorer_${name})
+endfunction()
 add_subdirectory(src)
+add_library(hilbert_explorer INTERFACE)
+add_library(hilbert_explorer::hilbert_explorer ALIAS hilbert_explorer)
+target_link_libraries(hilbert_explorer INTERFACE hilbert_explorer_mission hilbert_explorer_viz)
 
 # ---- apps, tests, benchmarks -----------------------------------------------------------------------
 if(HE_BUILD_APPS)
@@ -81,7 +85,9 @@ if(HE_BUILD_FUZZERS)
 endif()
 
 # ---- install + package config ---------------------------------------------------------------------
-install(TARGETS hilbert_explorer EXPORT hilbert_explorerTargets
+install(TARGETS hilbert_explorer hilbert_explorer_base hilbert_explorer_planning hilbert_explorer_mapping
+                hilbert_explorer_sim hilbert_explorer_explore hilbert_explorer_mission hilbert_explorer_viz
+  EXPORT hilbert_explorerTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
