@@ -29,6 +29,14 @@ struct Room : ::testing::Test, he::explore_test::ScannedRoom {
     s.ranges_m = {range_m};
     return s;
   }
+  static double uniform(he::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); }
+  // A random pose in the room whose robot disc is safe (the property tests' starting points).
+  he::Pose2 safePose(he::Rng& rng) const {
+    while (true) {
+      const he::Pose2 pose{uniform(rng, 0.8, 8.2), uniform(rng, 1.3, 4.7), uniform(rng, -he::kPi, he::kPi)};
+      if (view.isSafe(pose.position(), config.robot_radius_m)) return pose;
+    }
+  }
 };
 
 TEST_F(Room, CommandsInTheOpenPassUntouched) {
@@ -46,13 +54,11 @@ TEST_F(Room, CommandsInTheOpenPassUntouched) {
 TEST_F(Room, WhatItLetsThroughEndsInFreeSpace) {
   const he::SafetyGovernor governor(config);
   he::Rng rng(11);
-  const auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
   std::size_t changed = 0, checked = 0;
   while (checked < 500) {
-    const he::Pose2 pose{uniform(0.8, 8.2), uniform(1.3, 4.7), uniform(-he::kPi, he::kPi)};
-    if (!view.isSafe(pose.position(), config.robot_radius_m)) continue;
+    const he::Pose2 pose = safePose(rng);
     ++checked;
-    const he::VelocityCommand cmd{uniform(-0.5, 1.0), uniform(-1.5, 1.5)};
+    const he::VelocityCommand cmd{uniform(rng, -0.5, 1.0), uniform(rng, -1.5, 1.5)};
     const he::SafetyGovernor::Verdict v = governor.govern(pose, cmd, view);
     if (v.command.v_mps != cmd.v_mps || v.command.omega_radps != cmd.omega_radps) ++changed;
     EXPECT_EQ(v.intervened, v.command.v_mps != cmd.v_mps || v.command.omega_radps != cmd.omega_radps);
@@ -160,18 +166,16 @@ TEST_F(Room, ASpeckAheadIsSteeredRoundWithTheLeastTurn) {
 // most max_deflection_radps more or less than the command; some commands are steered.
 TEST_F(Room, WhatItSteersOntoIsClear) {
   he::Rng rng(12);
-  const auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * rng.uniform01(); };
   std::size_t steered = 0, checked = 0;
   while (checked < 500) {
-    const he::Pose2 pose{uniform(0.8, 8.2), uniform(1.3, 4.7), uniform(-he::kPi, he::kPi)};
-    if (!view.isSafe(pose.position(), config.robot_radius_m)) continue;
-    const double bearing = pose.theta_rad + uniform(-1.0, 1.0), range = uniform(0.25, 0.6);
+    const he::Pose2 pose = safePose(rng);
+    const double bearing = pose.theta_rad + uniform(rng, -1.0, 1.0), range = uniform(rng, 0.25, 0.6);
     const he::Point2 speck{pose.x_m + range * std::cos(bearing), pose.y_m + range * std::sin(bearing)};
     if (!he::inTheOpen(&view, speck)) continue;
     ++checked;
     he::SafetyGovernor g(config);
     g.takeHits(beamAt(pose, speck), &view);
-    const he::VelocityCommand cmd{uniform(0.1, 0.5), uniform(-1.5, 1.5)};
+    const he::VelocityCommand cmd{uniform(rng, 0.1, 0.5), uniform(rng, -1.5, 1.5)};
     const std::optional<he::VelocityCommand> d = g.deflected(pose, cmd, view);
     if (!d) continue;
     ++steered;
