@@ -91,12 +91,20 @@ bool SafetyGovernor::contactInTheWay(const Pose2& pose, double v_mps, double ome
   return !inTheWay(lists, pose, v_mps, omega_radps, config_.robot_radius_m + config_.contact_margin_m, true).empty();
 }
 
-bool SafetyGovernor::arcClear(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
-                              double clear_now_m) const {
+SafetyGovernor::ArcCheck SafetyGovernor::checkArc(const Pose2& pose, double v_mps, double omega_radps, const MapView& view,
+                                                   bool inside, double clear_now_m) const {
+  ArcCheck c;
   const Pose2 ahead = integrateUnicycle(pose, v_mps, omega_radps, config_.lookahead_s);
   const bool away = inside && view.clearanceM(ahead.position()) >= clear_now_m;
-  if (!away && !viewAllows(view, ahead.position(), config_.robot_radius_m)) return false;
-  return !contactInTheWay(pose, v_mps, omega_radps) && hitsInTheWay(pose, v_mps, omega_radps).empty();
+  if (!away && !viewAllows(view, ahead.position(), config_.robot_radius_m)) {
+    c.fails = ArcCheck::kView;
+  } else if (contactInTheWay(pose, v_mps, omega_radps)) {
+    c.fails = ArcCheck::kContact;
+  } else {
+    c.hits = hitsInTheWay(pose, v_mps, omega_radps);
+    if (!c.hits.empty()) c.fails = ArcCheck::kHits;
+  }
+  return c;
 }
 
 std::optional<VelocityCommand> SafetyGovernor::deflected(const Pose2& pose, const VelocityCommand& cmd,
@@ -122,7 +130,7 @@ std::optional<VelocityCommand> SafetyGovernor::deflected(const Pose2& pose, cons
       std::optional<VelocityCommand> best;
       double best_m = -1.0;
       for (const double w : {std::clamp(cmd.omega_radps + dw, -w_max, w_max), std::clamp(cmd.omega_radps - dw, -w_max, w_max)}) {
-        if (w == cmd.omega_radps || !arcClear(pose, v, w, view, inside, clear_now_m)) continue;
+        if (w == cmd.omega_radps || checkArc(pose, v, w, view, inside, clear_now_m).fails != ArcCheck::kClear) continue;
         const double m = nearest_hit_m(v, w);
         if (m > best_m) {
           best_m = m;
@@ -148,16 +156,14 @@ SafetyGovernor::Verdict SafetyGovernor::govern(const Pose2& pose, const Velocity
   const double clear_now_m = view.clearanceM(pose.position());
   const bool inside = !viewAllows(view, pose.position(), config_.robot_radius_m);
   for (const double scale : {1.0, 0.5, 0.25}) {
-    const Pose2 ahead = integrateUnicycle(pose, scale * cmd.v_mps, cmd.omega_radps, config_.lookahead_s);
-    const bool away = inside && view.clearanceM(ahead.position()) >= clear_now_m;
-    if (!away && !viewAllows(view, ahead.position(), config_.robot_radius_m)) continue;
-    if (contactInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps)) {
+    ArcCheck c = checkArc(pose, scale * cmd.v_mps, cmd.omega_radps, view, inside, clear_now_m);
+    if (c.fails == ArcCheck::kView) continue;
+    if (c.fails == ArcCheck::kContact) {
       contact = true;
       continue;
     }
-    std::vector<Point2> hits = hitsInTheWay(pose, scale * cmd.v_mps, cmd.omega_radps);
-    if (!hits.empty()) {
-      if (in_the_way.empty()) in_the_way = std::move(hits);
+    if (c.fails == ArcCheck::kHits) {
+      if (in_the_way.empty()) in_the_way = std::move(c.hits);
       continue;
     }
     out.intervened = scale < 1.0;

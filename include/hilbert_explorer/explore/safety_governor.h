@@ -98,10 +98,15 @@ class SafetyGovernor {
   Config config_;
   std::vector<Point2> hits_, previous_hits_;  ///< in the open, of the newest scan and the one before
   std::vector<Point2> contacts_, previous_contacts_;  ///< next to known walls, the same two scans
-  /// Whether the arc (v, omega) from `pose` passes every check of `govern` (`inside`: the disc
-  /// overlaps blocked view cells now, at clearance `clear_now_m`).
-  bool arcClear(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
-                double clear_now_m) const;
+  /// The checks of an arc, in order: the view (the disc's end in known-free space, or no nearer
+  /// to blocked cells when `inside`, at clearance `clear_now_m` now), a contact, laser hits. The
+  /// first it fails, with the hits in the way when that is the one; kClear if it passes all.
+  struct ArcCheck {
+    enum Failure { kClear, kView, kContact, kHits } fails = kClear;
+    std::vector<Point2> hits;
+  };
+  ArcCheck checkArc(const Pose2& pose, double v_mps, double omega_radps, const MapView& view, bool inside,
+                    double clear_now_m) const;
   /// Of `hits`, those the arc brings within `reach_m` of the disc's centre, nearer than now.
   std::vector<Point2> inTheWay(const std::vector<Point2>* const (&hits)[2], const Pose2& pose, double v_mps, double omega_radps,
                                double reach_m, bool first_only) const;
