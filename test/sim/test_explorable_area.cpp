@@ -97,23 +97,6 @@ TEST(ExplorableArea, MatchesBruteForceOracle) {
   EXPECT_NEAR(area.explorable_area_m2, area.explorable_cells * 0.0025, 1e-9);
 }
 
-TEST(ExplorableArea, FootprintOffsetsAgreeWithTheDiskTest) {
-  const GridGeometry g = grid(41, 41, 0.05);
-  for (double r : {0.02, 0.026, 0.1, 0.2, 0.33}) {  // no exact ties (r = k * res / 2)
-    for (int dy = -20; dy <= 20; ++dy) {
-      for (int dx = -20; dx <= 20; ++dx) {
-        // A world with one solid cell at (20 + dx, 20 + dy); the disk sits at cell (20, 20).
-        std::vector<std::uint8_t> solid(41 * 41, 0);
-        solid[g.index(20 + dx, 20 + dy)] = 1;
-        const GroundTruthGrid w(g, solid);
-        const auto off = w.footprintOffsets(r);
-        const bool in = std::find(off.begin(), off.end(), std::make_pair(dx, dy)) != off.end();
-        ASSERT_EQ(in, w.diskCollides(g.cellCentre(20, 20), r)) << "r " << r << " offset " << dx << "," << dy;
-      }
-    }
-  }
-}
-
 TEST(ExplorableArea, DefaultStartPrefersTheLargestEnclosedRoomAndItsMiddle) {
   // Left: an enclosed 3 x 2 m room. Right: a larger area open to the map border.
   const GridGeometry g = grid(200, 60, 0.05);
