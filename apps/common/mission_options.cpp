@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/explore/planners.h"
 #include "hilbert_explorer/mission/config_keys.h"
 
@@ -39,7 +40,7 @@ void MissionOptions::add(CLI::App& app, unsigned groups) {
     std::string planner_help = "planner: ";
     for (const std::string& n : plannerNames()) planner_help += n + (n == plannerNames().back() ? "" : " | ");
     app.add_option("--planner", planner_, planner_help + " (default " + defaults_.planner + ")");
-    app.add_option("--seed", seed_, "seed of the laser noise, the faults and the planner")->capture_default_str();
+    app.add_option("--seed", seed_, "seed of the laser noise, the faults and the planner")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
     app.add_option("--start", start_text_, "start pose x,y[,theta] (default: the map's, else the documented default)");
   }
   if (groups & kMaxSteps) {

@@ -21,6 +21,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/image_file.h"
@@ -160,6 +161,7 @@ void collect(const fs::path& dir, const fs::path& out, const std::string& title)
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-bench: planners x maps x seeds of simulated explorations, in parallel"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-bench");
   app.set_version_flag("--version", std::string("hilbert-bench ") + he::versionString());
   std::vector<std::string> maps;
   std::string planners = "pareto-mcts,nearest-frontier,explore-lite,greedy-info";
@@ -175,8 +177,8 @@ int run(int argc, char** argv) {
                                          "data/benchmarks/realistic.yaml)");
   app.add_option("--maps-root", maps_root, "folder the --map-list paths are relative to (default: the list's own root)");
   app.add_option("--planners", planners, "comma-separated planner names")->capture_default_str();
-  app.add_option("--seeds", seeds, "seeds per map and planner: first-seed, first-seed + 1, ...")->capture_default_str();
-  app.add_option("--first-seed", first_seed, "")->capture_default_str();
+  app.add_option("--seeds", seeds, "seeds per map and planner: first-seed, first-seed + 1, ...")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
+  app.add_option("--first-seed", first_seed, "")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
   app.add_option("--out", out_dir, "output folder (results.csv, table.md, coverage.png, runs/)");
   app.add_option("--jobs", jobs, "runs in parallel (default: the number of cores)")->capture_default_str();
   // Every run's settings (apps/common/mission_options.h): a --config file, then the options given.

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/animated_png.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
@@ -67,6 +68,7 @@ std::string stem(const std::string& path) { return fs::path(path).stem().string(
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-explore: explore a map with a simulated robot on the real-time Bayesian Hilbert map"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-explore");
   app.set_version_flag("--version", std::string("hilbert-explore ") + he::versionString());
   std::string map_path, out_dir;
   he::MissionOptions mission_options;

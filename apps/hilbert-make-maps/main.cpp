@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
@@ -325,10 +326,11 @@ void writeTour(const std::string& path, const std::vector<he::Point2>& tour) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Regenerates the project's own maps (office, maze, rooms, fork, pillars, house, aisles, wall_end) and the office tour"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-make-maps");
   std::string out_dir = "data/maps";
   std::uint32_t maze_seed = 7;
   app.add_option("--out-dir", out_dir, "output folder")->capture_default_str();
-  app.add_option("--maze-seed", maze_seed, "seed of the maze generator")->capture_default_str();
+  app.add_option("--maze-seed", maze_seed, "seed of the maze generator")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     std::filesystem::create_directories(out_dir);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/carmen_log.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
@@ -184,6 +185,7 @@ void addQueries(const he::SparseBhm& map, const std::vector<he::Point2>& query_p
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-map: map a CARMEN laser log with a sparse Bayesian Hilbert Map"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-map");
   app.set_version_flag("--version", std::string("hilbert-map ") + he::versionString());
   std::string carmen, out_dir, save_path, load_path, query_path, query_out;
   std::size_t holdout_every = 0, holdout_block_len = 40;
@@ -211,7 +213,7 @@ int run(int argc, char** argv) {
                  "seeded: the Hilbert-map protocol) or 'stratified' (strata centres)")
       ->check(CLI::IsMember({"random", "stratified"}))
       ->capture_default_str();
-  app.add_option("--holdout-seed", held_cfg.seed, "seed of the random held-out points")->capture_default_str();
+  app.add_option("--holdout-seed", held_cfg.seed, "seed of the random held-out points")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
   app.add_flag("--baselines", baselines, "also map with a log-odds grid and OctoMap and report their AUC/time");
   app.add_option("--baseline-resolution", baseline_res, "cell size of the baselines, m")->capture_default_str();
   app.add_option("--image-resolution", image_res, "cell size of the PNGs, m")->capture_default_str();

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/carmen_log.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
@@ -197,6 +198,7 @@ void addModeComparisons(const ModeRun* hull, const ModeRun* all, nlohmann::json&
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-realtime-bench: per-scan cost, accuracy and memory of the real-time Hilbert map"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-realtime-bench");
   app.set_version_flag("--version", std::string("hilbert-realtime-bench ") + he::versionString());
   std::string log_path = defaultLogPath(), out_path, images_dir, modes_arg = "hull,box,all", no_return = "drop";
   std::string free_points = "shifted";
@@ -215,7 +217,7 @@ int run(int argc, char** argv) {
                  "free test points of held-out beams: 'random' (uniform on (0, d), seeded) or 'stratified'")
       ->check(CLI::IsMember({"random", "stratified"}))
       ->capture_default_str();
-  app.add_option("--holdout-seed", held_cfg.seed, "seed of the random held-out points")->capture_default_str();
+  app.add_option("--holdout-seed", held_cfg.seed, "seed of the random held-out points")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
   app.add_option("--map-resolution", cfg.map.resolution_m, "fused-map cell size, m")->capture_default_str();
   he::addMappingOptions(app, cfg.bhm, cfg.training, free_points, no_return);
   app.add_option("--octomap-resolution", octomap_res, "OctoMap run in lockstep as the anchor, cell size m")

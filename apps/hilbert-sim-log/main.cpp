@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/carmen_log.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
@@ -59,6 +60,7 @@ std::optional<he::Pose2> parsePose(const std::string& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Drive the simulated robot along waypoints and write its scans as a CARMEN FLASER log"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-sim-log");
   std::string map_path, waypoints_path, out_path, start_str, summary_path, host = "hilbert_sim";
   double resolution_m = 0.05, radius_m = 0.2, speed_mps = 0.5, max_omega_radps = 1.5, lookahead_m = 0.5;
   int beams = 180;
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
   app.add_option("--min-range", min_range_m, "min range (m)")->capture_default_str();
   app.add_option("--noise", noise_m, "range noise std-dev (m)")->capture_default_str();
   app.add_option("--dropout", dropout, "beam dropout probability")->capture_default_str();
-  app.add_option("--seed", seed, "random seed of the scanner")->capture_default_str();
+  app.add_option("--seed", seed, "random seed of the scanner")->check(hilbert_explorer::apps::wholeNumber())->capture_default_str();
   app.add_option("--scan-rate", scan_rate_hz, "scans per second")->capture_default_str();
   app.add_option("--dt", dt_s, "simulation step (s)")->capture_default_str();
   app.add_option("--no-return-range", no_return_m, "range written for no-return beams (m)")->capture_default_str();

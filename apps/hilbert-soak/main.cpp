@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "hilbert_explorer/io/atomic_file.h"
 #include "hilbert_explorer/io/console.h"
 #include "hilbert_explorer/io/map_loader.h"
@@ -214,6 +215,7 @@ void writeReport(const std::string& out_dir, const std::vector<RoundRow>& rounds
 
 int run(int argc, char** argv) {
   CLI::App app{"hilbert-soak: re-explore one map in one process until N scans; cycle time and memory, first vs last 10 %"};
+  hilbert_explorer::apps::oneLineErrors(app, "hilbert-soak");
   app.set_version_flag("--version", std::string("hilbert-soak ") + he::versionString());
   std::string map_path, out_dir;
   he::MissionOptions mission_options;

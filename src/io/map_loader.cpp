@@ -59,6 +59,30 @@ std::vector<double> yamlNumbers(const YAML::Node& node, const std::string& key, 
 
 // Width and height from the header of a PNG, PNM or BMP file (the formats maps come in), or
 // false for another format or a header too short to tell: then OpenCV decodes and decides.
+// The first `count` numeric fields of a PNM header in h[0, n) ("P5 <w> <h> <maxval>",
+// whitespace and '#' comments between them); `end` (optional) receives the index after the last.
+// False when one is missing or longer than 12 digits (beyond any size: OpenCV refuses it).
+bool pnmFields(const char* h, std::size_t n, std::uint64_t* v, int count, std::size_t* end) {
+  std::size_t k = 2;
+  for (int i = 0; i < count; ++i) {
+    while (k < n && (std::isspace(static_cast<unsigned char>(h[k])) || h[k] == '#')) {
+      if (h[k] == '#') {
+        while (k < n && h[k] != '\n') ++k;
+      } else {
+        ++k;
+      }
+    }
+    if (k >= n || !std::isdigit(static_cast<unsigned char>(h[k]))) return false;
+    v[i] = 0;
+    for (int digits = 0; k < n && std::isdigit(static_cast<unsigned char>(h[k])); ++k) {
+      if (++digits > 12) return false;
+      v[i] = v[i] * 10 + static_cast<std::uint64_t>(h[k] - '0');
+    }
+  }
+  if (end != nullptr) *end = k;
+  return true;
+}
+
 bool peekImageSize(const std::string& path, std::uint64_t* width, std::uint64_t* height) {
   std::ifstream in(path, std::ios::binary);
   char h[512] = {};
@@ -86,28 +110,49 @@ bool peekImageSize(const std::string& path, std::uint64_t* width, std::uint64_t*
     return true;
   }
   if (n >= 2 && h[0] == 'P' && h[1] >= '1' && h[1] <= '6') {
-    // "P5 <w> <h> ...", whitespace and '#' comments between the fields.
     std::uint64_t v[2] = {0, 0};
-    std::size_t k = 2;
-    for (std::uint64_t& out : v) {
-      while (k < n && (std::isspace(static_cast<unsigned char>(h[k])) || h[k] == '#')) {
-        if (h[k] == '#') {
-          while (k < n && h[k] != '\n') ++k;
-        } else {
-          ++k;
-        }
-      }
-      if (k >= n || !std::isdigit(static_cast<unsigned char>(h[k]))) return false;
-      for (int digits = 0; k < n && std::isdigit(static_cast<unsigned char>(h[k])); ++k) {
-        if (++digits > 12) return false;  // beyond any size: let OpenCV refuse it
-        out = out * 10 + static_cast<std::uint64_t>(h[k] - '0');
-      }
-    }
+    if (!pnmFields(h, n, v, 2, nullptr)) return false;
     *width = v[0];
     *height = v[1];
     return true;
   }
   return false;
+}
+
+// Why the file at `path` is cut short, for the formats whose end can be checked without decoding
+// ("" when it is whole or its format is not one of them). Checked before OpenCV decodes: its
+// decoders print their own line (libpng's "Read Error") and some return a partial image.
+std::string truncation(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (!in || size < 8) return "";
+  std::string head(static_cast<std::size_t>(std::min<std::streamoff>(size, 512)), '\0');
+  std::string tail(static_cast<std::size_t>(std::min<std::streamoff>(size, 12)), '\0');
+  in.seekg(0);
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  in.seekg(size - static_cast<std::streamoff>(tail.size()));
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  if (!in) return "";
+  if (head.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) {
+    return tail.size() == 12 && tail.compare(4, 4, "IEND") == 0 ? "" : "it is truncated (no PNG end chunk)";
+  }
+  if (static_cast<unsigned char>(head[0]) == 0xFF && static_cast<unsigned char>(head[1]) == 0xD8) {
+    const auto b = [&](std::size_t k) { return static_cast<unsigned char>(tail[tail.size() - k]); };
+    return b(2) == 0xFF && b(1) == 0xD9 ? "" : "it is truncated (no JPEG end marker)";
+  }
+  if (head[0] == 'P' && (head[1] == '5' || head[1] == '6')) {
+    // "P5 <w> <h> <maxval>" and one whitespace byte, then the pixels.
+    std::uint64_t v[3] = {0, 0, 0};
+    std::size_t k = 0;
+    if (!pnmFields(head.data(), head.size(), v, 3, &k)) return "";
+    if (v[0] > kMaxMapImagePixels || v[1] > kMaxMapImagePixels) return "";  // the size check reports it
+    const std::uint64_t bytes = v[0] * v[1] * (head[1] == '6' ? 3u : 1u) * (v[2] > 255 ? 2u : 1u);
+    if (static_cast<std::uint64_t>(size) < k + 1 + bytes) {
+      return "it is truncated (" + std::to_string(static_cast<std::uint64_t>(size) - std::min<std::uint64_t>(k + 1, size)) +
+             " of " + std::to_string(bytes) + " pixel bytes)";
+    }
+  }
+  return "";
 }
 
 void requirePixelsWithinLimit(const std::string& name, std::uint64_t width, std::uint64_t height) {
@@ -123,8 +168,10 @@ void requirePixelsWithinLimit(const std::string& name, std::uint64_t width, std:
 
 void MapImageOptions::validate() const {
   requirePositive("MapImageOptions::resolution_m", resolution_m);
-  requireField(std::isfinite(origin.x_m), "MapImageOptions::origin.x_m", "finite", origin.x_m);
-  requireField(std::isfinite(origin.y_m), "MapImageOptions::origin.y_m", "finite", origin.y_m);
+  requireField(std::isfinite(origin.x_m) && std::fabs(origin.x_m) <= kMaxMapOriginM, "MapImageOptions::origin.x_m",
+               "finite and within 1e9 m of 0 (kMaxMapOriginM)", origin.x_m);
+  requireField(std::isfinite(origin.y_m) && std::fabs(origin.y_m) <= kMaxMapOriginM, "MapImageOptions::origin.y_m",
+               "finite and within 1e9 m of 0 (kMaxMapOriginM)", origin.y_m);
   requireField(std::isfinite(origin.theta_rad), "MapImageOptions::origin.theta_rad", "finite", origin.theta_rad);
   requireField(occupied_thresh >= 0.0 && occupied_thresh <= 1.0, "MapImageOptions::occupied_thresh", "in [0, 1]",
                occupied_thresh);
@@ -274,6 +321,8 @@ LoadedMap loadMapImage(const std::string& image_path, const MapImageOptions& opt
   if (fs::file_size(image_path, ec) == 0) throw std::runtime_error("map image '" + image_path + "' is empty");
   std::uint64_t width = 0, height = 0;
   if (peekImageSize(image_path, &width, &height)) requirePixelsWithinLimit(image_path, width, height);
+  const std::string cut = truncation(image_path);
+  if (!cut.empty()) throw std::runtime_error("map image '" + image_path + "' cannot be read: " + cut);
   cv::Mat image;
   try {
     image = cv::imread(image_path, cv::IMREAD_UNCHANGED);

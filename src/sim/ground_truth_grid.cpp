@@ -23,9 +23,14 @@ void checkRadius(double robot_radius_m, const char* who) {
 }  // namespace
 
 std::string formatPose(const Pose2& pose) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "(x=%.3f, y=%.3f, theta=%.3f)", pose.x_m, pose.y_m, pose.theta_rad);
-  return buf;
+  // Millimetres for any plausible pose; far out (a typo in a start) a short exponent form, never
+  // hundreds of digits.
+  const auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, std::fabs(v) < 1e9 ? "%.3f" : "%.4g", v);
+    return std::string(b);
+  };
+  return "(x=" + num(pose.x_m) + ", y=" + num(pose.y_m) + ", theta=" + num(pose.theta_rad) + ")";
 }
 
 GroundTruthGrid::GroundTruthGrid(const LoadedMap& map) : GroundTruthGrid(map, Config()) {}

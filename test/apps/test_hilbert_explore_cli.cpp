@@ -86,6 +86,8 @@ TEST_F(HilbertExploreCli, BadInputGivesOneLineErrorAndNoOutput) {
       {"--map " + rooms_ + " --out " + out.string() + " --noise -1", "range_noise_stddev_m"},
       {"--map " + rooms_ + " --out " + out.string() + " --start 1,x", "--start"},
       {"--out " + out.string(), "--map"},
+      {"--map " + rooms_ + " --out " + out.string() + " --seed -1", "--seed: must be a whole number >= 0 (got '-1')"},
+      {"--map " + rooms_ + " --out " + out.string() + " --bogus", "hilbert-explore: error: "},
   };
   for (const auto& c : cases) {
     const CliRun r = run(c.args);

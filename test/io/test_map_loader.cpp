@@ -270,6 +270,7 @@ TEST(MapLoader, BadYamlFilesGiveOneLineErrors) {
       {"missing_img.yaml", "image: nothere.png\nresolution: 0.1\n" + thr, "does not exist"},
       {"not_img.yaml", "image: notimage.png\nresolution: 0.1\n" + thr, "not an image"},
       {"empty_img.yaml", "image: empty.png\nresolution: 0.1\n" + thr, "is empty"},
+      {"far_origin.yaml", "image: m.png\nresolution: 0.1\norigin: [1e300, 0, 0]\n", "within 1e9 m of 0 (kMaxMapOriginM) (got 1e+300)"},
   };
   for (const Case& c : cases) {
     writeText(dir / c.name, c.yaml);
@@ -279,6 +280,28 @@ TEST(MapLoader, BadYamlFilesGiveOneLineErrors) {
   }
   const std::string missing = errorOf([&] { loadMapYaml((dir / "nope.yaml").string()); });
   EXPECT_NE(missing.find("does not exist"), std::string::npos) << missing;
+}
+
+TEST(MapLoader, TruncatedImagesAreRefusedBeforeDecoding) {
+  // A cut file is named as such in one line, and no decoder prints its own (libpng's "Read
+  // Error" came before the error).
+  const ScratchDir dir;
+  cv::Mat img(64, 48, CV_8UC1);
+  cv::randu(img, 0, 256);
+  for (const std::string ext : {".png", ".pgm", ".jpg"}) {
+    const fs::path whole = dir / ("whole" + ext), cut = dir / ("cut" + ext);
+    ASSERT_TRUE(cv::imwrite(whole.string(), img));
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    EXPECT_EQ(errorOf([&] { loadMapImage(whole.string(), MapImageOptions()); }), "") << ext;
+    testing::internal::CaptureStderr();
+    const std::string err = errorOf([&] { loadMapImage(cut.string(), MapImageOptions()); });
+    const std::string printed = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("is truncated"), std::string::npos) << ext << ": " << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+    EXPECT_EQ(printed, "") << ext;
+  }
 }
 
 TEST(MapLoader, YamlFromAStreamNamesTheGivenPath) {

@@ -49,6 +49,9 @@ namespace hilbert_explorer {
 /// loadMapImage reads the size from the header of PNG, PGM/PPM/PBM and BMP files before decoding
 /// (for other formats OpenCV refuses more than 2^30 pixels itself, then mapFromImage checks).
 constexpr std::size_t kMaxMapImagePixels = 100'000'000;
+/// The largest |origin| a map may give, metres: UTM coordinates stay below 1e7 m; a larger value
+/// is a typo (or a unit error), and far enough out the cell centres round into each other.
+constexpr double kMaxMapOriginM = 1e9;
 
 /// map_server's `mode` key. (`raw` exists in map_server but gives no ground truth: rejected.)
 enum class MapMode { kTrinary, kScale };
