@@ -12,7 +12,10 @@ core=(build-essential cmake ninja-build ccache pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev python3)
 ros=(catkin libroscpp-dev libtf2-ros-dev libvisualization-msgs-dev libnav-msgs-dev
      libsensor-msgs-dev libgeometry-msgs-dev librostest-dev python3-roslaunch python3-rostest
-     python3-rostopic rosout libstd-srvs-dev libros-rosgraph-msgs-dev python3-std-msgs)
+     python3-rostopic rosout libstd-srvs-dev libros-rosgraph-msgs-dev python3-std-msgs
+     # the Python message classes of the topics the nodes use: without them `rostopic echo
+     # /cmd_vel` (or /map, /scan, the markers) fails with "Cannot load message class"
+     python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs)
 # clang-14 compiles the fuzzers, libclang-rt-14-dev holds libFuzzer and the sanitizer runtimes,
 # llvm-14 the llvm-symbolizer that puts file:line into sanitizer reports.
 fuzz=(clang-14 libclang-rt-14-dev llvm-14)

@@ -42,6 +42,9 @@ echo "== [5/5] ROS package: build against the installed core + unit tests and ro
 ros_t0=$SECONDS
 "$HE_ROOT/scripts/install_deps.sh" --ros
 he_ros_build -DHE_WERROR=ON -DCATKIN_ENABLE_TESTING=ON all tests >/dev/null
+# rostopic (a ROS user's first debugging tool) loads the Python class of every message it shows.
+/usr/bin/python3 -c "import geometry_msgs.msg, nav_msgs.msg, sensor_msgs.msg, visualization_msgs.msg" ||
+  { echo "test.sh: the Python message packages of the nodes' topics are missing" >&2; exit 1; }
 # rostest starts its own master on a free port; its logs go to a throw-away ROS_HOME.
 ros_home=$(mktemp -d)
 ROS_HOME="$ros_home" ctest --test-dir "$HE_ROS_WS/build" --output-on-failure
