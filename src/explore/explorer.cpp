@@ -305,6 +305,11 @@ void Explorer::runCycle(const Pose2& pose, double time_s) {
     case PlanOutcome::Kind::kKeepCurrent:
       st.decision = Decision::kKeep;
       break;
+    case PlanOutcome::Kind::kStopped:
+      dropPlan();
+      stop_ = ExplorerStop::kNoFrontiers;
+      st.decision = Decision::kFinished;
+      break;
     case PlanOutcome::Kind::kFinished: {
       // The planner has nothing. An approach or recovery move under way is followed to its end
       // (unless blocked): asking again every check period and counting each answer as a new

@@ -25,9 +25,7 @@ FrontierStrategy parseFrontierStrategy(const std::string& name) {
 }
 
 void FrontierScoring::validate() const {
-  requireNonNegative("FrontierScoring::potential_scale", potential_scale);
-  requireNonNegative("FrontierScoring::gain_scale", gain_scale);
-  requireNonNegative("FrontierScoring::orientation_scale", orientation_scale);
+  explore_lite.validate();
   requirePositive("FrontierScoring::info_distance_offset_m", info_distance_offset_m);
   information.validate();
 }
@@ -57,6 +55,7 @@ bool frontierNear(const PlanningContext& context, const Point2& p, double radius
 std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, const FrontierScoring& scoring,
                                                const InformationGrid* information) {
   scoring.validate();
+  if (scoring.strategy == FrontierStrategy::kExploreLite) return exploreLiteGoal(context, scoring.explore_lite);
   const auto& frontiers = context.frontiers().frontiers;
   if (frontiers.empty() || !context.paths().hasStart()) return std::nullopt;
   std::optional<InformationGrid> own_info;
@@ -64,8 +63,6 @@ std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, c
     own_info.emplace(context.view(), scoring.information);
     information = &*own_info;
   }
-  const GridGeometry& g = context.view().geometry();
-  const Point2 robot = context.robot().position();
   std::optional<FrontierGoal> best;
   double best_score = std::numeric_limits<double>::infinity();  // lower is better
   for (const Frontier& f : frontiers) {
@@ -76,16 +73,7 @@ std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, c
         goal = context.frontierGoals()[static_cast<std::size_t>(f.id)];
         score = goal.path_length_m;
         break;
-      case FrontierStrategy::kExploreLite: {
-        goal = context.paths().approach(f, &f.centroid);
-        double d = std::numeric_limits<double>::infinity();
-        for (const std::int32_t c : f.cells) {
-          const Point2 p = g.cellCentre(c % g.size_x, c / g.size_x);
-          d = std::min(d, distance(p, robot));
-        }
-        score = scoring.potential_scale * d - scoring.gain_scale * f.size_m;
-        break;
-      }
+      case FrontierStrategy::kExploreLite: break;  // above
       case FrontierStrategy::kGreedyInformation: {
         goal = context.frontierGoals()[static_cast<std::size_t>(f.id)];
         if (!goal.reachable()) break;

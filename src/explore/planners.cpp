@@ -6,8 +6,6 @@ namespace hilbert_explorer {
 
 PlannerSettings::PlannerSettings() {
   nearest.scoring.strategy = FrontierStrategy::kNearest;
-  explore_lite.scoring.strategy = FrontierStrategy::kExploreLite;
-  explore_lite.replan_period_s = 3.0;
   greedy.scoring.strategy = FrontierStrategy::kGreedyInformation;
 }
 
@@ -36,7 +34,7 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerSetti
     return std::make_unique<FrontierPlanner>(c);
   };
   if (name == "nearest-frontier") return frontier(s.nearest, FrontierStrategy::kNearest);
-  if (name == "explore-lite") return frontier(s.explore_lite, FrontierStrategy::kExploreLite);
+  if (name == "explore-lite") return std::make_unique<ExploreLitePlanner>(s.explore_lite);
   if (name == "greedy-info") return frontier(s.greedy, FrontierStrategy::kGreedyInformation);
   std::string all;
   for (const std::string& n : plannerNames()) all += (all.empty() ? "" : ", ") + n;

@@ -240,12 +240,16 @@ std::vector<ConfigKey> makeKeys() {
     return c.planners.mcts.problem.information.resolution_m;
   }));
   // ---- the frontier planners
-  k.push_back(dbl("frontier.potential_scale", "explore-lite", [](MissionConfig& c) -> double& { return c.planners.explore_lite.scoring.potential_scale; }));
-  k.push_back(dbl("frontier.gain_scale", "explore-lite", [](MissionConfig& c) -> double& { return c.planners.explore_lite.scoring.gain_scale; }));
+  k.push_back(dbl("frontier.potential_scale", "explore-lite", [](MissionConfig& c) -> double& { return c.planners.explore_lite.cost.potential_scale; }));
+  k.push_back(dbl("frontier.gain_scale", "explore-lite", [](MissionConfig& c) -> double& { return c.planners.explore_lite.cost.gain_scale; }));
   k.push_back(dbl("frontier.orientation_scale", "explore-lite (unused, as in explore_lite)",
-                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.scoring.orientation_scale; }));
-  k.push_back(dbl("frontier.explore_lite_replan_period_s", "explore-lite's 1 / planner_frequency",
-                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.replan_period_s; }));
+                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.cost.orientation_scale; }));
+  k.push_back(dbl("frontier.min_frontier_size_m", "explore-lite's own frontier search (size x resolution)",
+                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.cost.min_frontier_size_m; }));
+  k.push_back(dbl("frontier.planner_frequency_hz", "explore-lite's timer",
+                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.planner_frequency_hz; }));
+  k.push_back(dbl("frontier.progress_timeout_s", "explore-lite's own progress timeout",
+                  [](MissionConfig& c) -> double& { return c.planners.explore_lite.progress_timeout_s; }));
   k.push_back(dbl("frontier.info_distance_offset_m", "greedy-info: gain / (path + this)",
                   [](MissionConfig& c) -> double& { return c.planners.greedy.scoring.info_distance_offset_m; }));
   return k;

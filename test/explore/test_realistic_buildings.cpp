@@ -1,22 +1,28 @@
 // The failure classes of realistic buildings, each on a small map the project makes itself
-// (hilbert-make-maps: data/maps/pillars, house, aisles, wall_end): Pareto-MCTS, nearest frontier
-// and explore-lite explore each to 95 % with no contact at all (no collision event, no blocked
-// step). Before the fixes they stopped early or touched a wall:
+// (hilbert-make-maps: data/maps/pillars, house, aisles, wall_end): Pareto-MCTS and nearest
+// frontier explore each to 95 % with no contact at all (no collision event, no blocked step).
+// explore-lite, the port of explore_lite (explore_lite.h), drives without contact too, but may
+// stop early as explore_lite does, and then only for its own reason ("no_frontiers": every
+// cluster left is under its 0.75 m min_frontier_size or blacklisted): on the house it stops at
+// 89.6 % with the corridor's far end split into two clusters of under 0.75 m each.
+// Before the fixes they stopped early or touched a wall:
 // - pillars (the TurtleBot3 world): the shadows behind 0.2 m pillars read free in the smooth map,
 //   no frontier led there: 93 % then "no_frontiers" (BeamCoverage, map_view.h);
 // - aisles (a shop): nearest frontier approached the unseen aisle along the outer wall and gave up
 //   half way after ten approach moves, 90 % (an approach under way is now followed to its end);
-//   explore-lite is not in the test yet: it never looks into the aisle under the shelves along its
-//   axis, and from the side the wall band of the shelf's end and of the outer wall leaves 0.4 m of
-//   the 0.8 m mouth's frontier, under the 0.5 m least cluster: 82 % then "no_frontiers". Counting
-//   the band at a cluster's ends (explorer.frontier_size_counts_wall_band) explores it to 95 %,
-//   but costs the dungeon maps' frontier planners 2-6 % more path, so it is off (frontiers.h);
+//   greedy information never looks into the aisle under the shelves along its axis, and from the
+//   side the wall band of the shelf's end and of the outer wall leaves 0.4 m of the 0.8 m mouth's
+//   frontier, under the 0.5 m least cluster: 82 % then "no_frontiers". Counting the band at a
+//   cluster's ends (explorer.frontier_size_counts_wall_band) explores it to 95 % (97 %), but costs
+//   the dungeon maps' frontier planners 2-6 % more path, so it is off (frontiers.h);
 // - house (0.05 m walls, a 0.85 m corridor seen end-on, 0.8 m side doors) and wall_end (a wall
 //   ending at unmapped space, its corner seen edge-on): explored before the fixes too; they guard
 //   the corridor, the doors and the edge-on wall end against the coverage rule (a wall end seen
 //   edge-on must give no frontier that cannot be resolved). Past 95 %, without the contact check
 //   of safety_governor.h, nearest frontier clipped a door jamb of the house (58 s).
-// With 0.03 m range noise and 5 % dropout (RealisticBuildingWithNoise, the house, seeds 1-3):
+// With 0.03 m range noise and 5 % dropout (RealisticBuildingWithNoise, the house, seeds 1-3),
+// found with the explore_lite cost that came before the port (its goal choice differs, the
+// harness is the same):
 // - explore-lite, seed 1, turned in front of a side door for good: pure pursuit cut the corner
 //   into the jamb, whose noisy hits stopped it at every scan, 89.9 % "stuck" (the tight look-ahead
 //   of explorer.h);
@@ -48,7 +54,8 @@ constexpr double kDropout = 0.05;
 
 // One mission on the project's map `map` to kCoverageGoal, no wall-clock cap on the plans (the
 // same plans on a loaded machine); with `noise`, kNoiseStddevM range noise and kDropout dropout.
-// Asserts the coverage reached and no contact at all (no collision event, no blocked step).
+// Asserts the coverage reached and no contact at all (no collision event, no blocked step);
+// explore-lite may stop short of it for explore_lite's own reason (file comment).
 // `count_wall_band`: FrontierConfig::count_wall_band.
 void exploresWithoutTouchingAWall(const std::string& map, const std::string& planner, std::uint64_t seed, bool noise,
                                   bool count_wall_band = false) {
@@ -69,7 +76,11 @@ void exploresWithoutTouchingAWall(const std::string& map, const std::string& pla
 #endif
   const he::MissionResult r = he::Mission(world, c).run();
   const std::string what = map + " / " + planner + " / seed " + std::to_string(seed) + (noise ? " / noise" : "");
-  EXPECT_GE(r.final_coverage, kCoverageGoal) << what << ": " << r.stop_reason << ", unseen " << r.unseen_explorable_m2 << " m^2";
+  if (planner == "explore-lite" && r.final_coverage < kCoverageGoal) {
+    EXPECT_EQ(r.stop_reason, "no_frontiers") << what << ": explore_lite stops only when its frontiers run out";
+  } else {
+    EXPECT_GE(r.final_coverage, kCoverageGoal) << what << ": " << r.stop_reason << ", unseen " << r.unseen_explorable_m2 << " m^2";
+  }
   EXPECT_EQ(r.collisions, 0u) << what;
   EXPECT_EQ(r.blocked_steps, 0u) << what;
 }
@@ -97,10 +108,10 @@ INSTANTIATE_TEST_SUITE_P(Aisles, RealisticBuilding,
                            return name;
                          });
 
-// explore-lite on the aisles map with the band counted (the option's own guard: it must stay able
-// to explore the aisle).
-TEST(RealisticBuildingOptions, CountingTheWallBandOpensTheAislesMouthToExploreLite) {
-  exploresWithoutTouchingAWall("aisles", "explore-lite", 1, false, /*count_wall_band=*/true);
+// Greedy information on the aisles map with the band counted (the option's own guard: it must
+// stay able to explore the aisle; without it, 82 % "no_frontiers").
+TEST(RealisticBuildingOptions, CountingTheWallBandOpensTheAislesMouthToGreedyInformation) {
+  exploresWithoutTouchingAWall("aisles", "greedy-info", 1, false, /*count_wall_band=*/true);
 }
 
 class RealisticBuildingWithNoise : public ::testing::TestWithParam<std::tuple<std::string, int>> {};

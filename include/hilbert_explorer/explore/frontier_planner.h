@@ -6,13 +6,10 @@
 /// Every strategy considers the frontier clusters (frontiers.h) that have a reachable approach
 /// cell (path_search.h) not within the blacklist, and scores them:
 ///   - kNearest (Yamauchi 1997): the least path length to the cluster's nearest approach cell.
-///   - kExploreLite (m-explore's explore_lite, its frontier cost): potential_scale x d -
-///     gain_scale x size - orientation_scale x 0 (lowest wins), with d the straight-line distance
-///     from the robot to the cluster's closest cell and size the cluster's length, both in metres;
-///     the goal is the approach cell nearest to the cluster's centroid (explore_lite sends the
-///     centroid). Defaults are those of explore_lite's launch file (3.0, 1.0, 0.0). (explore_lite's
-///     code multiplies its already metric distance and its cell count by the costmap resolution; the
-///     metric form here is the cost it documents and does not depend on the grid.)
+///   - kExploreLite: explore_lite's choice (explore_lite.h): its own frontier search and cost, the
+///     first cluster (lowest cost) whose approach cell nearest to its centroid is reachable and not
+///     blacklisted. The `explore-lite` planner by name is ExploreLitePlanner, the whole of
+///     explore_lite's loop; this strategy is its choice alone, for the tree's fallback.
 ///   - kGreedyInformation: the information a scan from the approach cell would see (entropy of
 ///     the unknown cells in view, InformationGrid::gainAt) per metre of path, gain / (length +
 ///     info_distance_offset_m): the frontier maximising expected entropy reduction per metre.
@@ -32,6 +29,7 @@
 #include <optional>
 #include <string>
 
+#include "hilbert_explorer/explore/explore_lite.h"
 #include "hilbert_explorer/explore/information.h"
 #include "hilbert_explorer/explore/planner.h"
 
@@ -42,9 +40,7 @@ enum class FrontierStrategy { kNearest, kExploreLite, kGreedyInformation };
 /// How frontier goals are scored (see the file comment).
 struct FrontierScoring {
   FrontierStrategy strategy = FrontierStrategy::kNearest;
-  double potential_scale = 3.0;    ///< kExploreLite, >= 0
-  double gain_scale = 1.0;         ///< kExploreLite, >= 0
-  double orientation_scale = 0.0;  ///< kExploreLite: unused by explore_lite's code too, kept for its config
+  ExploreLiteCost explore_lite;    ///< kExploreLite
   double info_distance_offset_m = 1.0;  ///< kGreedyInformation, > 0
   InformationConfig information;        ///< kGreedyInformation's sensor model
   void validate() const;

@@ -115,12 +115,16 @@ struct PlanOutcome {
   enum class Kind {
     kNewPlan,      ///< follow `plan` from now on
     kKeepCurrent,  ///< keep following the current plan
-    kFinished,     ///< nothing reachable is left to explore
+    kFinished,     ///< nothing reachable is left to explore (the explorer tries its recoveries)
+    /// The planner has stopped for good (explore_lite's stop()): the explorer stops at once,
+    /// "no_frontiers", without recovery moves.
+    kStopped,
   };
   Kind kind = Kind::kFinished;
   Plan plan;
   static PlanOutcome keep() { return {Kind::kKeepCurrent, {}}; }
   static PlanOutcome finished() { return {Kind::kFinished, {}}; }
+  static PlanOutcome stopped() { return {Kind::kStopped, {}}; }
   static PlanOutcome newPlan(Plan p) { return {Kind::kNewPlan, std::move(p)}; }
 };
 

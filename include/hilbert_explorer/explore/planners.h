@@ -9,7 +9,7 @@
 /// | mcts-entropy | MctsPlanner on entropy alone (ablation) |
 /// | mcts-weighted | MctsPlanner on entropy + frontier_weight x frontier dynamics (ablation) |
 /// | nearest-frontier | FrontierPlanner kNearest (Yamauchi 1997) |
-/// | explore-lite | FrontierPlanner kExploreLite (m-explore's frontier cost, replans every 3 s) |
+/// | explore-lite | ExploreLitePlanner (m-explore's explore_lite 2.1.4, ported: explore_lite.h) |
 /// | greedy-info | FrontierPlanner kGreedyInformation (entropy seen per metre) |
 
 #include <memory>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hilbert_explorer/control/unicycle.h"
+#include "hilbert_explorer/explore/explore_lite.h"
 #include "hilbert_explorer/explore/frontier_planner.h"
 #include "hilbert_explorer/explore/mcts_planner.h"
 #include "hilbert_explorer/explore/planner.h"
@@ -27,7 +28,7 @@ struct PlannerSettings {
   /// The tree planners (objectives are set by the name: pareto / entropy / weighted).
   MctsPlanner::Config mcts;
   FrontierPlanner::Config nearest;       ///< kNearest, replans on events only
-  FrontierPlanner::Config explore_lite;  ///< kExploreLite, replan_period_s 3 (planner_frequency 0.33 Hz)
+  ExploreLitePlanner::Config explore_lite;  ///< explore.launch's defaults
   FrontierPlanner::Config greedy;        ///< kGreedyInformation
   PlannerSettings();
   /// Sets every planner's seed (the tree planners'; the frontier planners are deterministic).
