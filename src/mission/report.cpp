@@ -68,6 +68,14 @@ nlohmann::json missionSummary(const MissionResult& r, const MissionInfo& info, c
   j["explorable_m2"] = r.explorable_m2;
   j["final_coverage"] = r.final_coverage;
   j["path_m"] = r.path_m;
+  // How much of the path the planner's own plans drove (mission.h, path_m_by_mode).
+  j["path_m_by_mode"] = nlohmann::json::object();
+  for (const PlanMode m : {PlanMode::kLocal, PlanMode::kFrontier, PlanMode::kApproach, PlanMode::kRecovery}) {
+    j["path_m_by_mode"][toString(m)] = r.path_m_by_mode[static_cast<std::size_t>(m)];
+  }
+  j["path_m_by_mode"]["none"] = r.path_m_without_plan;
+  j["fallback_path_m"] = r.path_m_by_mode[static_cast<std::size_t>(PlanMode::kFrontier)];
+  j["fallback_path_share"] = r.path_m > 0.0 ? r.path_m_by_mode[static_cast<std::size_t>(PlanMode::kFrontier)] / r.path_m : 0.0;
   j["time_s"] = r.time_s;
   j["collisions"] = r.collisions;
   j["collision_events"] = nlohmann::json::array();

@@ -21,6 +21,7 @@
 /// `faults.obstacle_may_block` (tried again every kObstacleRetryS until one is found). The result reports what was injected (`faults`) and what the explorer saw
 /// (`scan_health`, `paths_blocked`, safety stops, recoveries, blacklisted goals).
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -87,6 +88,12 @@ struct MissionResult {
   double explorable_m2 = 0.0;
   double final_coverage = 0.0;
   double path_m = 0.0;
+  /// The path driven while following each kind of plan (PlanMode order: local, frontier,
+  /// approach, recovery), and with no plan (turning on the spot to look, stopping). For a tree
+  /// planner the frontier metres are its fallback's (the tree drove the local ones); for a
+  /// frontier planner every plan is a frontier move.
+  std::array<double, 4> path_m_by_mode{};
+  double path_m_without_plan = 0.0;
   double time_s = 0.0;
   std::size_t collisions = 0;
   /// Where and when each collision event began (simulated s; the robot's pose after the step
