@@ -27,7 +27,6 @@ std::int32_t PathSearch::cellOf(const Point2& p) const {
 PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearchConfig& config)
     : view_(view), config_(config), start_(start) {
   config_.validate();
-  const GridGeometry& g = view_.geometry();
   cspace_ = fitMask(view_.blockedMask(), view_.config().passageRadiusM());
   // The shortcuts' space is the safety disc's alone (never the driven cells, where only the
   // robot's own disc fits), so it is taken before the driven cells join the configuration space.
@@ -35,6 +34,16 @@ PathSearch::PathSearch(const MapView& view, const Point2& start, const PathSearc
               ? fitMask(view_.blockedMask(), view_.config().safetyRadiusM())
               : cspace_.clone();
   cv::bitwise_or(cspace_, view_.drivenPassable(), cspace_);  // the way the robot came (driven_space.h)
+  search(start);
+}
+
+PathSearch::PathSearch(const PathSearch& spaces, const Point2& start)
+    : view_(spaces.view_), config_(spaces.config_), start_(start), cspace_(spaces.cspace_), wide_(spaces.wide_) {
+  search(start);  // the spaces are shared read-only (cv::Mat headers): no fitMask again
+}
+
+void PathSearch::search(const Point2& start) {
+  const GridGeometry& g = view_.geometry();
   const std::size_t n = g.numCells();
   constexpr float kInf = std::numeric_limits<float>::infinity();
   cost_.assign(n, kInf);

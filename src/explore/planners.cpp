@@ -14,10 +14,11 @@ void PlannerSettings::validate() const {
   nearest.validate();
   explore_lite.validate();
   greedy.validate();
+  tour.validate();
 }
 
 std::vector<std::string> plannerNames() {
-  return {"pareto-mcts", "mcts-entropy", "mcts-weighted", "nearest-frontier", "explore-lite", "greedy-info"};
+  return {"pareto-mcts", "mcts-entropy", "mcts-weighted", "nearest-frontier", "explore-lite", "greedy-info", "frontier-tour"};
 }
 
 std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerSettings& s, const UnicycleLimits& limits) {
@@ -36,6 +37,7 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerSetti
   if (name == "nearest-frontier") return frontier(s.nearest, FrontierStrategy::kNearest);
   if (name == "explore-lite") return std::make_unique<ExploreLitePlanner>(s.explore_lite);
   if (name == "greedy-info") return frontier(s.greedy, FrontierStrategy::kGreedyInformation);
+  if (name == "frontier-tour") return std::make_unique<FrontierTourPlanner>(s.tour);
   std::string all;
   for (const std::string& n : plannerNames()) all += (all.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown planner '" + name + "' (one of: " + all + ")");

@@ -71,7 +71,7 @@ ConfigKey integer(std::string name, std::string help, Ref<I> ref) {
 std::vector<ConfigKey> makeKeys() {
   std::vector<ConfigKey> k;
   // ---- the mission
-  k.push_back(text("planner", "pareto-mcts | mcts-entropy | mcts-weighted | nearest-frontier | explore-lite | greedy-info",
+  k.push_back(text("planner", "pareto-mcts | mcts-entropy | mcts-weighted | nearest-frontier | explore-lite | greedy-info | frontier-tour",
                    [](MissionConfig& c) -> std::string& { return c.planner; }));
   k.push_back(integer<std::uint64_t>("seed", "seeds the laser noise and the planner",
                                      [](MissionConfig& c) -> std::uint64_t& { return c.seed; }));
@@ -250,6 +250,10 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.planners.explore_lite.planner_frequency_hz; }));
   k.push_back(dbl("frontier.progress_timeout_s", "explore-lite's own progress timeout",
                   [](MissionConfig& c) -> double& { return c.planners.explore_lite.progress_timeout_s; }));
+  k.push_back(integer<int>("frontier.tour_max_viewpoints", "frontier-tour: viewpoints in the tour, nearest by path, [1, 16]",
+                           [](MissionConfig& c) -> int& { return c.planners.tour.max_viewpoints; }));
+  k.push_back(dbl("frontier.tour_replan_period_s", "frontier-tour: re-plan the tour this often (0: on events only)",
+                  [](MissionConfig& c) -> double& { return c.planners.tour.replan_period_s; }));
   k.push_back(dbl("frontier.info_distance_offset_m", "greedy-info: gain / (path + this)",
                   [](MissionConfig& c) -> double& { return c.planners.greedy.scoring.info_distance_offset_m; }));
   return k;

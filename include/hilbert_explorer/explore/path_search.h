@@ -55,6 +55,9 @@ class PathSearch {
   /// Runs Dijkstra from `start` over the configuration space of `view` (kept by reference: the
   /// view must outlive the search).
   PathSearch(const MapView& view, const Point2& start, const PathSearchConfig& config = {});
+  /// A search from `start` on the view, configuration and spaces of `spaces` (shared: `spaces`
+  /// need not outlive this one, the view must): O(C log C), without the first search's fitMask.
+  PathSearch(const PathSearch& spaces, const Point2& start);
 
   /// Whether a start cell was found (else nothing is reachable).
   bool hasStart() const { return start_cell_ >= 0; }
@@ -78,6 +81,7 @@ class PathSearch {
   const MapView& view() const { return view_; }
 
  private:
+  void search(const Point2& start);  ///< Dijkstra from `start` on cspace_ (the file comment)
   bool lineOfSight(std::int32_t a, std::int32_t b) const;
   const MapView& view_;
   PathSearchConfig config_;

@@ -11,6 +11,7 @@
 /// | nearest-frontier | FrontierPlanner kNearest (Yamauchi 1997) |
 /// | explore-lite | ExploreLitePlanner (m-explore's explore_lite 2.1.4, ported: explore_lite.h) |
 /// | greedy-info | FrontierPlanner kGreedyInformation (entropy seen per metre) |
+/// | frontier-tour | FrontierTourPlanner (the first viewpoint of the shortest tour, frontier_tour.h) |
 
 #include <memory>
 #include <string>
@@ -19,6 +20,7 @@
 #include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/explore_lite.h"
 #include "hilbert_explorer/explore/frontier_planner.h"
+#include "hilbert_explorer/explore/frontier_tour.h"
 #include "hilbert_explorer/explore/mcts_planner.h"
 #include "hilbert_explorer/explore/planner.h"
 
@@ -30,6 +32,7 @@ struct PlannerSettings {
   FrontierPlanner::Config nearest;       ///< kNearest, replans on events only
   ExploreLitePlanner::Config explore_lite;  ///< explore.launch's defaults
   FrontierPlanner::Config greedy;        ///< kGreedyInformation
+  FrontierTourPlanner::Config tour;      ///< frontier-tour
   PlannerSettings();
   /// Sets every planner's seed (the tree planners'; the frontier planners are deterministic).
   void setSeed(std::uint64_t seed) { mcts.mcts.seed = seed; }

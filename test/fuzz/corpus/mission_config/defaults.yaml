@@ -1,5 +1,5 @@
 # hilbert_explorer mission settings (hilbert-explore --config FILE); every key is optional
-planner: pareto-mcts  # pareto-mcts | mcts-entropy | mcts-weighted | nearest-frontier | explore-lite | greedy-info
+planner: pareto-mcts  # pareto-mcts | mcts-entropy | mcts-weighted | nearest-frontier | explore-lite | greedy-info | frontier-tour
 seed: 1  # seeds the laser noise and the planner
 coverage_target: 0.99  # stop at this ground-truth coverage, (0, 1]
 max_time_s: 1800  # stop after this much simulated time
@@ -110,4 +110,6 @@ frontier:
   min_frontier_size_m: 0.75  # explore-lite's own frontier search (size x resolution)
   planner_frequency_hz: 0.33  # explore-lite's timer
   progress_timeout_s: 30  # explore-lite's own progress timeout
+  tour_max_viewpoints: 12  # frontier-tour: viewpoints in the tour, nearest by path, [1, 16]
+  tour_replan_period_s: 3  # frontier-tour: re-plan the tour this often (0: on events only)
   info_distance_offset_m: 1  # greedy-info: gain / (path + this)
