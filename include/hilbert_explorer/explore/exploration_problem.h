@@ -31,6 +31,7 @@
 /// Not thread safe (mutable scratch): one problem per planner.
 
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -138,7 +139,9 @@ class ExplorationProblem {
   mutable std::vector<std::uint32_t> stamp_;
   mutable std::uint32_t current_stamp_ = 0;
   mutable std::vector<Trace> traces_;
-  mutable std::vector<std::int64_t> cells_;
+  // Chunked, not contiguous: a reused tree's arena reaches 10^7 keys, and a vector's doubling
+  // copied it all in one planning cycle (a 0.4 s cycle where the tree itself took 15 ms).
+  mutable std::deque<std::int64_t> cells_;
   mutable std::vector<std::int32_t> scratch_cells_;
 };
 
