@@ -191,8 +191,26 @@ std::optional<FrontierGoal> exploreLiteGoal(const PlanningContext& context, cons
 ExploreLitePlanner::ExploreLitePlanner(const Config& config) : config_(config) { config_.validate(); }
 
 std::optional<Plan> ExploreLitePlanner::send(const PlanningContext& context, const ExploreLiteFrontier& f) const {
-  const FrontierGoal goal = exploreLiteApproach(context, f);
-  if (!goal.reachable() || context.blacklist().contains(goal.position)) return std::nullopt;
+  FrontierGoal goal = exploreLiteApproach(context, f);
+  if (!goal.reachable()) {
+    // move_base plans through unknown space to the centroid; this robot drives through known-free
+    // space only, so it heads for the reachable cell nearest to the centroid (file comment).
+    const PathSearch& paths = context.paths();
+    const GridGeometry& g = context.view().geometry();
+    double best = std::numeric_limits<double>::infinity();
+    for (std::int32_t c = 0; c < static_cast<std::int32_t>(g.numCells()); ++c) {
+      if (!paths.reachable(c)) continue;
+      const double d = distance(g.cellCentre(c % g.size_x, c / g.size_x), f.centroid);
+      if (d < best) {
+        best = d;
+        goal.cell = c;
+      }
+    }
+    if (goal.cell < 0) return std::nullopt;
+    goal.position = g.cellCentre(goal.cell % g.size_x, goal.cell / g.size_x);
+    goal.path_length_m = paths.lengthTo(goal.cell);
+  }
+  if (context.blacklist().contains(goal.position)) return std::nullopt;
   Plan p;
   p.path = context.paths().pathTo(goal.cell);
   if (p.path.size() < 2) return std::nullopt;  // already there: see the file comment
@@ -224,6 +242,10 @@ PlanOutcome ExploreLitePlanner::plan(const PlanningContext& context) {
 }
 
 PlanOutcome ExploreLitePlanner::makePlan(const PlanningContext& context) {
+  // No start cell (the robot stands within the margin of a wall after a map update): every goal
+  // would look unreachable, but the failure is the robot's, not a goal's. move_base would run its
+  // recovery behaviours; so does the explorer (recovery.h), and nothing is blacklisted.
+  if (!context.paths().hasStart()) return PlanOutcome::finished();
   const double t = context.timeS();
   const Plan* cur = context.current();
   const bool following = cur != nullptr && cur->goal.has_value() && !context.currentBlocked();

@@ -288,6 +288,20 @@ TEST_F(HalfSeenCorridorLite, AGoalTheExplorerGaveUpOnIsAbortedAndBlacklisted) {
   EXPECT_EQ(q.blacklist().size(), 1u);
 }
 
+TEST_F(HalfSeenCorridorLite, AClusterWithoutAReachableApproachSendsTheRobotTowardsItsCentroid) {
+  // Approach cells only on the frontier cells themselves, never in the configuration space: no
+  // cluster has a reachable approach. move_base would plan through unknown space to the
+  // centroid; the port heads for the reachable cell nearest to it, and blacklists nothing.
+  paths.approach_radius_m = 0.01;
+  he::ExploreLitePlanner p(config);
+  const he::PlanOutcome out = plan(p, {2.0, 2.0, 0.0}, 0.0, nullptr);
+  ASSERT_EQ(out.kind, he::PlanOutcome::Kind::kNewPlan);
+  const auto f = he::exploreLiteSearch(view.frontierClasses(), view.geometry(), {2.0, 2.0}, config.cost);
+  ASSERT_FALSE(f.empty());
+  EXPECT_LT(he::distance(*out.plan.goal, f.front().centroid), 1.0) << "as near the first target as known-free space goes";
+  EXPECT_TRUE(p.blacklist().empty());
+}
+
 TEST_F(HalfSeenCorridorLite, ArrivingWithTheTargetUnchangedBlacklistsIt) {
   he::ExploreLitePlanner p(config);
   const he::PlanOutcome first = plan(p, {2.0, 2.0, 0.0}, 0.0, nullptr);

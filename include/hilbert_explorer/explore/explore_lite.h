@@ -33,12 +33,15 @@
 /// the previous one is the same goal. Progress is a different goal or a smaller min_distance than
 /// the last recorded; none for progress_timeout_s blacklists the target and plans again. The same
 /// goal while the robot follows it changes nothing. A new goal is sent to the navigation layer:
-/// here the path (path_search.h) to the frontier's approach cell nearest to the centroid (this
-/// robot drives only through known-free space; move_base plans through unknown space to the
-/// centroid itself).
+/// here the path (path_search.h) to the frontier's approach cell nearest to the centroid. This
+/// robot drives only through known-free space, while move_base plans through unknown space to the
+/// centroid itself: a cluster with no reachable approach cell (seen through a gap too narrow for
+/// the robot, or beyond unknown space) sends the robot to the reachable cell nearest to the
+/// centroid, as far as known-free space takes it towards where move_base would head; its scans
+/// from there resolve the cluster, or the target comes out again on arrival (below).
 ///
 /// Where the port must differ, it makes the decision explore_lite makes, without the wait:
-///   - No reachable approach cell, or one the explorer gave up on (PlanningContext::blacklist:
+///   - Nothing reachable at all, or a goal the explorer gave up on (PlanningContext::blacklist:
 ///     its progress and recovery checks stand in for move_base's abort): explore_lite's goal
 ///     would be ABORTED, which blacklists the centroid and plans again at once; so here.
 ///   - The robot's path ended and the same target comes out again (its scans did not move the
@@ -46,6 +49,9 @@
 ///     blacklists the target; here it is blacklisted at once.
 ///   - A path that became blocked is planned again to the same goal (move_base re-plans its path;
 ///     explore_lite sees nothing), or aborted as above when none is left.
+///   - The robot has no start cell (within the margin of a wall after a map update): every goal
+///     would look unreachable, but the failure is the robot's. move_base would run its recovery
+///     behaviours; here the explorer's recoveries run (PlanOutcome::finished, nothing blacklisted).
 ///
 /// Cost of a search: O(N) for the N cells of the view, plus O(F x B) blacklist tests for F
 /// clusters and B entries. Deterministic (no random choice); ties in cost keep the search order.
