@@ -13,19 +13,23 @@ std::string toString(FrontierStrategy s) {
     case FrontierStrategy::kNearest: return "nearest-frontier";
     case FrontierStrategy::kExploreLite: return "explore-lite";
     case FrontierStrategy::kGreedyInformation: return "greedy-info";
+    case FrontierStrategy::kTour: return "frontier-tour";
   }
   return "?";
 }
 
 FrontierStrategy parseFrontierStrategy(const std::string& name) {
-  for (const FrontierStrategy s : {FrontierStrategy::kNearest, FrontierStrategy::kExploreLite, FrontierStrategy::kGreedyInformation}) {
+  for (const FrontierStrategy s : {FrontierStrategy::kNearest, FrontierStrategy::kExploreLite, FrontierStrategy::kGreedyInformation,
+                                   FrontierStrategy::kTour}) {
     if (toString(s) == name) return s;
   }
-  throw std::invalid_argument("unknown frontier strategy '" + name + "' (nearest-frontier, explore-lite or greedy-info)");
+  throw std::invalid_argument("unknown frontier strategy '" + name + "' (nearest-frontier, explore-lite, greedy-info or frontier-tour)");
 }
 
 void FrontierScoring::validate() const {
   explore_lite.validate();
+  requireField(tour_max_viewpoints >= 1 && tour_max_viewpoints <= kMaxTourSize, "FrontierScoring::tour_max_viewpoints",
+               "in [1, 16] (kMaxTourSize)", tour_max_viewpoints);
   requirePositive("FrontierScoring::info_distance_offset_m", info_distance_offset_m);
   information.validate();
 }
@@ -56,6 +60,7 @@ std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, c
                                                const InformationGrid* information) {
   scoring.validate();
   if (scoring.strategy == FrontierStrategy::kExploreLite) return exploreLiteGoal(context, scoring.explore_lite);
+  if (scoring.strategy == FrontierStrategy::kTour) return tourGoal(context, scoring.tour_max_viewpoints);
   const auto& frontiers = context.frontiers().frontiers;
   if (frontiers.empty() || !context.paths().hasStart()) return std::nullopt;
   std::optional<InformationGrid> own_info;
@@ -73,7 +78,8 @@ std::optional<FrontierGoal> selectFrontierGoal(const PlanningContext& context, c
         goal = context.frontierGoals()[static_cast<std::size_t>(f.id)];
         score = goal.path_length_m;
         break;
-      case FrontierStrategy::kExploreLite: break;  // above
+      case FrontierStrategy::kExploreLite:
+      case FrontierStrategy::kTour: break;  // above
       case FrontierStrategy::kGreedyInformation: {
         goal = context.frontierGoals()[static_cast<std::size_t>(f.id)];
         if (!goal.reachable()) break;

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "hilbert_explorer/config_check.h"
-#include "hilbert_explorer/explore/frontier_planner.h"
 
 namespace hilbert_explorer {
 
@@ -58,32 +57,19 @@ std::vector<int> shortestOpenTour(const std::vector<double>& from_start, const s
   return order;
 }
 
-void FrontierTourPlanner::Config::validate() const {
-  requireField(max_viewpoints >= 1 && max_viewpoints <= kMaxTourSize, "FrontierTourPlanner::Config::max_viewpoints",
-               "in [1, 16] (kMaxTourSize)", max_viewpoints);
-  requireNonNegative("FrontierTourPlanner::Config::replan_period_s", replan_period_s);
-  requirePositive("FrontierTourPlanner::Config::vanished_radius_m", vanished_radius_m);
-}
-
-FrontierTourPlanner::FrontierTourPlanner(const Config& config) : config_(config) { config_.validate(); }
-
-PlanOutcome FrontierTourPlanner::plan(const PlanningContext& context) {
-  const Plan* cur = context.current();
-  const bool following = cur != nullptr && cur->goal.has_value() && !context.currentBlocked();
-  if (following) {
-    const bool alive = frontierNear(context, *cur->goal, config_.vanished_radius_m);
-    const bool periodic = config_.replan_period_s > 0.0 && context.timeS() - planned_at_s_ >= config_.replan_period_s - 1e-6;
-    if (alive && !periodic) return PlanOutcome::keep();
-  }
-  if (!context.paths().hasStart()) return PlanOutcome::finished();
+std::optional<FrontierGoal> tourGoal(const PlanningContext& context, int max_viewpoints, std::vector<Point2>* tour) {
+  requireField(max_viewpoints >= 1 && max_viewpoints <= kMaxTourSize, "tourGoal: max_viewpoints", "in [1, 16] (kMaxTourSize)",
+               max_viewpoints);
+  if (tour != nullptr) tour->clear();
+  if (!context.paths().hasStart()) return std::nullopt;
   std::vector<FrontierGoal> goals;
   for (const FrontierGoal& g : context.frontierGoals()) {
     if (g.reachable() && !context.blacklist().contains(g.position)) goals.push_back(g);
   }
-  if (goals.empty()) return PlanOutcome::finished();
+  if (goals.empty()) return std::nullopt;
   std::stable_sort(goals.begin(), goals.end(),
                    [](const FrontierGoal& a, const FrontierGoal& b) { return a.path_length_m < b.path_length_m; });
-  if (goals.size() > static_cast<std::size_t>(config_.max_viewpoints)) goals.resize(static_cast<std::size_t>(config_.max_viewpoints));
+  if (goals.size() > static_cast<std::size_t>(max_viewpoints)) goals.resize(static_cast<std::size_t>(max_viewpoints));
 
   const std::size_t n = goals.size();
   std::vector<double> from_start(n);
@@ -98,19 +84,10 @@ PlanOutcome FrontierTourPlanner::plan(const PlanningContext& context) {
     }
   }
   const std::vector<int> order = shortestOpenTour(from_start, between);
-  tour_.clear();
-  for (const int i : order) tour_.push_back(goals[static_cast<std::size_t>(i)].position);
-  const FrontierGoal& next = goals[static_cast<std::size_t>(order.front())];
-  planned_at_s_ = context.timeS();
-  if (following && distance(next.position, *cur->goal) <= config_.vanished_radius_m) return PlanOutcome::keep();
-  Plan p;
-  p.path = context.paths().pathTo(next.cell);
-  if (p.path.size() < 2) return PlanOutcome::finished();
-  p.mode = PlanMode::kFrontier;
-  p.goal = next.position;
-  p.commit_m = 0.0;
-  p.expected_gain = {next.path_length_m};
-  return PlanOutcome::newPlan(std::move(p));
+  if (tour != nullptr) {
+    for (const int i : order) tour->push_back(goals[static_cast<std::size_t>(i)].position);
+  }
+  return goals[static_cast<std::size_t>(order.front())];
 }
 
 }  // namespace hilbert_explorer

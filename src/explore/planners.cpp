@@ -7,6 +7,8 @@ namespace hilbert_explorer {
 PlannerSettings::PlannerSettings() {
   nearest.scoring.strategy = FrontierStrategy::kNearest;
   greedy.scoring.strategy = FrontierStrategy::kGreedyInformation;
+  tour.scoring.strategy = FrontierStrategy::kTour;
+  tour.replan_period_s = 3.0;
 }
 
 void PlannerSettings::validate() const {
@@ -37,7 +39,7 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerSetti
   if (name == "nearest-frontier") return frontier(s.nearest, FrontierStrategy::kNearest);
   if (name == "explore-lite") return std::make_unique<ExploreLitePlanner>(s.explore_lite);
   if (name == "greedy-info") return frontier(s.greedy, FrontierStrategy::kGreedyInformation);
-  if (name == "frontier-tour") return std::make_unique<FrontierTourPlanner>(s.tour);
+  if (name == "frontier-tour") return frontier(s.tour, FrontierStrategy::kTour);
   std::string all;
   for (const std::string& n : plannerNames()) all += (all.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown planner '" + name + "' (one of: " + all + ")");

@@ -230,7 +230,7 @@ std::vector<ConfigKey> makeKeys() {
                   [](MissionConfig& c) -> double& { return c.planners.mcts.min_local_gain_nats_m2; }));
   k.push_back(dbl("mcts.straight_rollout_probability", "rollouts try the straight arc first with this probability",
                   [](MissionConfig& c) -> double& { return c.planners.mcts.problem.straight_rollout_probability; }));
-  k.push_back(ConfigKey{"mcts.fallback", Type::kString, "the global move's goal: nearest-frontier | explore-lite | greedy-info",
+  k.push_back(ConfigKey{"mcts.fallback", Type::kString, "the global move's goal: nearest-frontier | explore-lite | greedy-info | frontier-tour",
                         [](MissionConfig& c, const ConfigValue& v) {
                           c.planners.mcts.fallback.strategy = parseFrontierStrategy(std::get<std::string>(v));
                         },
@@ -251,7 +251,7 @@ std::vector<ConfigKey> makeKeys() {
   k.push_back(dbl("frontier.progress_timeout_s", "explore-lite's own progress timeout",
                   [](MissionConfig& c) -> double& { return c.planners.explore_lite.progress_timeout_s; }));
   k.push_back(integer<int>("frontier.tour_max_viewpoints", "frontier-tour: viewpoints in the tour, nearest by path, [1, 16]",
-                           [](MissionConfig& c) -> int& { return c.planners.tour.max_viewpoints; }));
+                           [](MissionConfig& c) -> int& { return c.planners.tour.scoring.tour_max_viewpoints; }));
   k.push_back(dbl("frontier.tour_replan_period_s", "frontier-tour: re-plan the tour this often (0: on events only)",
                   [](MissionConfig& c) -> double& { return c.planners.tour.replan_period_s; }));
   k.push_back(dbl("frontier.info_distance_offset_m", "greedy-info: gain / (path + this)",

@@ -11,6 +11,7 @@
 #include "explore/explore_worlds.h"
 #include "hilbert_explorer/explore/frontier_tour.h"
 #include "hilbert_explorer/explore/frontiers.h"
+#include "hilbert_explorer/explore/planners.h"
 
 namespace he = hilbert_explorer;
 using he::explore_test::paintWorld;
@@ -58,10 +59,10 @@ TEST(ShortestOpenTour, RejectsBadInput) {
   const std::size_t big = he::kMaxTourSize + 1;
   EXPECT_THROW(he::shortestOpenTour(std::vector<double>(big, 1.0), std::vector<std::vector<double>>(big, std::vector<double>(big, 1.0))),
                std::invalid_argument);
-  he::FrontierTourPlanner::Config c;
-  c.max_viewpoints = 0;
+  he::FrontierScoring c;
+  c.tour_max_viewpoints = 0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
-  c.max_viewpoints = he::kMaxTourSize + 1;
+  c.tour_max_viewpoints = he::kMaxTourSize + 1;
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
@@ -75,17 +76,21 @@ struct PartlySeenTour : ::testing::Test {
   he::FrontierSet frontiers = he::detectFrontiers(view);
   he::GoalBlacklist blacklist;
   he::PathSearchConfig paths;
-  he::PlanOutcome plan(he::FrontierTourPlanner& p, double t, const he::Plan* current) const {
-    const he::PlanningContext context(view, frontiers, {kRobotX, kRobotY, 0.0}, t, paths, blacklist, current, 0.0, false);
-    return p.plan(context);
+  he::PlanningContext context(double t, const he::Plan* current) const {
+    return he::PlanningContext(view, frontiers, {kRobotX, kRobotY, 0.0}, t, paths, blacklist, current, 0.0, false);
+  }
+  static he::FrontierPlanner planner() {
+    he::PlannerSettings s;
+    return he::FrontierPlanner(s.tour);
   }
 };
 
 TEST_F(PartlySeenTour, GoesToItsTourFirstAndTheTourIsNoLongerThanNearestFirst) {
-  he::FrontierTourPlanner p(he::FrontierTourPlanner::Config{});
-  const he::PlanOutcome out = plan(p, 0.0, nullptr);
+  he::FrontierPlanner p = planner();
+  const he::PlanOutcome out = p.plan(context(0.0, nullptr));
   ASSERT_EQ(out.kind, he::PlanOutcome::Kind::kNewPlan);
-  const std::vector<he::Point2>& tour = p.lastTour();
+  std::vector<he::Point2> tour;
+  ASSERT_TRUE(he::tourGoal(context(0.0, nullptr), he::FrontierScoring().tour_max_viewpoints, &tour).has_value());
   ASSERT_GE(tour.size(), 2u) << "several frontiers to order";
   EXPECT_LT(he::distance(*out.plan.goal, tour.front()), 1e-9);
   // The tour's length and the nearest-first order's over the same viewpoints, by path.
@@ -113,13 +118,14 @@ TEST_F(PartlySeenTour, GoesToItsTourFirstAndTheTourIsNoLongerThanNearestFirst) {
 }
 
 TEST_F(PartlySeenTour, KeepsItsGoalUntilARePlanIsDue) {
-  he::FrontierTourPlanner::Config c;
-  he::FrontierTourPlanner p(c);
-  const he::PlanOutcome first = plan(p, 0.0, nullptr);
+  he::FrontierPlanner p = planner();
+  const double period_s = p.config().replan_period_s;
+  ASSERT_GT(period_s, 0.0);
+  const he::PlanOutcome first = p.plan(context(0.0, nullptr));
   ASSERT_EQ(first.kind, he::PlanOutcome::Kind::kNewPlan);
-  EXPECT_EQ(plan(p, 0.5 * c.replan_period_s, &first.plan).kind, he::PlanOutcome::Kind::kKeepCurrent);
+  EXPECT_EQ(p.plan(context(0.5 * period_s, &first.plan)).kind, he::PlanOutcome::Kind::kKeepCurrent);
   // Due, with the same view: the same tour, so the same goal and the path kept.
-  EXPECT_EQ(plan(p, 1.5 * c.replan_period_s, &first.plan).kind, he::PlanOutcome::Kind::kKeepCurrent);
+  EXPECT_EQ(p.plan(context(1.5 * period_s, &first.plan)).kind, he::PlanOutcome::Kind::kKeepCurrent);
 }
 
 }  // namespace

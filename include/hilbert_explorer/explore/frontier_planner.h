@@ -10,6 +10,8 @@
 ///     first cluster (lowest cost) whose approach cell nearest to its centroid is reachable and not
 ///     blacklisted. The `explore-lite` planner by name is ExploreLitePlanner, the whole of
 ///     explore_lite's loop; this strategy is its choice alone, for the tree's fallback.
+///   - kTour: the first viewpoint of the shortest open tour through the nearest frontier goals
+///     (frontier_tour.h).
 ///   - kGreedyInformation: the information a scan from the approach cell would see (entropy of
 ///     the unknown cells in view, InformationGrid::gainAt) per metre of path, gain / (length +
 ///     info_distance_offset_m): the frontier maximising expected entropy reduction per metre.
@@ -30,12 +32,13 @@
 #include <string>
 
 #include "hilbert_explorer/explore/explore_lite.h"
+#include "hilbert_explorer/explore/frontier_tour.h"
 #include "hilbert_explorer/explore/information.h"
 #include "hilbert_explorer/explore/planner.h"
 
 namespace hilbert_explorer {
 
-enum class FrontierStrategy { kNearest, kExploreLite, kGreedyInformation };
+enum class FrontierStrategy { kNearest, kExploreLite, kGreedyInformation, kTour };
 
 /// How frontier goals are scored (see the file comment).
 struct FrontierScoring {
@@ -43,6 +46,7 @@ struct FrontierScoring {
   ExploreLiteCost explore_lite;    ///< kExploreLite
   double info_distance_offset_m = 1.0;  ///< kGreedyInformation, > 0
   InformationConfig information;        ///< kGreedyInformation's sensor model
+  int tour_max_viewpoints = 12;         ///< kTour: viewpoints in the tour, in [1, kMaxTourSize]
   void validate() const;
 };
 
@@ -63,7 +67,7 @@ class FrontierPlanner : public Planner {
     void validate() const;
   };
   explicit FrontierPlanner(const Config& config);
-  /// "nearest-frontier", "explore-lite" or "greedy-info".
+  /// "nearest-frontier", "explore-lite", "greedy-info" or "frontier-tour".
   std::string name() const override;
   PlanOutcome plan(const PlanningContext& context) override;
   const Config& config() const { return config_; }
@@ -73,7 +77,8 @@ class FrontierPlanner : public Planner {
   double planned_at_s_ = -1e300;
 };
 
-/// The command-line names of the strategies ("nearest-frontier", "explore-lite", "greedy-info").
+/// The command-line names of the strategies ("nearest-frontier", "explore-lite", "greedy-info",
+/// "frontier-tour").
 std::string toString(FrontierStrategy s);
 /// The strategy of that name; throws std::invalid_argument naming it otherwise.
 FrontierStrategy parseFrontierStrategy(const std::string& name);

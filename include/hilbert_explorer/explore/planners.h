@@ -11,7 +11,7 @@
 /// | nearest-frontier | FrontierPlanner kNearest (Yamauchi 1997) |
 /// | explore-lite | ExploreLitePlanner (m-explore's explore_lite 2.1.4, ported: explore_lite.h) |
 /// | greedy-info | FrontierPlanner kGreedyInformation (entropy seen per metre) |
-/// | frontier-tour | FrontierTourPlanner (the first viewpoint of the shortest tour, frontier_tour.h) |
+/// | frontier-tour | FrontierPlanner kTour (the first viewpoint of the shortest tour, frontier_tour.h; replans every 3 s) |
 
 #include <memory>
 #include <string>
@@ -20,7 +20,6 @@
 #include "hilbert_explorer/control/unicycle.h"
 #include "hilbert_explorer/explore/explore_lite.h"
 #include "hilbert_explorer/explore/frontier_planner.h"
-#include "hilbert_explorer/explore/frontier_tour.h"
 #include "hilbert_explorer/explore/mcts_planner.h"
 #include "hilbert_explorer/explore/planner.h"
 
@@ -32,7 +31,7 @@ struct PlannerSettings {
   FrontierPlanner::Config nearest;       ///< kNearest, replans on events only
   ExploreLitePlanner::Config explore_lite;  ///< explore.launch's defaults
   FrontierPlanner::Config greedy;        ///< kGreedyInformation
-  FrontierTourPlanner::Config tour;      ///< frontier-tour
+  FrontierPlanner::Config tour;          ///< kTour, replan_period_s 3
   PlannerSettings();
   /// Sets every planner's seed (the tree planners'; the frontier planners are deterministic).
   void setSeed(std::uint64_t seed) { mcts.mcts.seed = seed; }

@@ -100,7 +100,7 @@ mcts:
   frontier_weight: 10  # mcts-weighted: entropy + this x frontier dynamics
   min_local_gain_nats_m2: 0.5  # below this the tree's plan counts as nothing (frontier fallback)
   straight_rollout_probability: 0  # rollouts try the straight arc first with this probability
-  fallback: nearest-frontier  # the global move's goal: nearest-frontier | explore-lite | greedy-info
+  fallback: nearest-frontier  # the global move's goal: nearest-frontier | explore-lite | greedy-info | frontier-tour
   num_rays: 64  # sensor model rays
   information_resolution_m: 0.2  # sensor model grid
 frontier:
