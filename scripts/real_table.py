@@ -17,7 +17,8 @@ import pathlib
 import statistics
 import sys
 
-TARGET_PLANNERS = ("pareto-mcts", "nearest-frontier", "explore-lite")
+TARGET_PLANNERS = ("pareto-mcts", "nearest-frontier")
+OWN_STOP_PLANNERS = ("explore-lite",)  # may stop early, "no_frontiers", as the original does
 
 
 def main():
@@ -50,6 +51,13 @@ def main():
         total = sum(len(rs) for (m, p, nn), rs in runs.items() if nn == n and p in TARGET_PLANNERS)
         print(f"{n}: {total - len(bad)} of {total} runs of {', '.join(TARGET_PLANNERS)} at >= 95 % with 0 collisions"
               + (f"; not: {bad}" if bad else ""))
+        own = [r for (m, p, nn), rs in runs.items() if nn == n and p in OWN_STOP_PLANNERS for r in rs]
+        if own:
+            early = [r for r in own if r["final_coverage"] < 0.95]
+            wrong = [(r["map"], r["seed"], r["stop_reason"]) for r in early if r["stop_reason"] != "no_frontiers"]
+            print(f"{n}: {', '.join(OWN_STOP_PLANNERS)}: {len(own) - len(early)} of {len(own)} runs at >= 95 %, "
+                  f"{len(early)} stopped early ({len(early) - len(wrong)} 'no_frontiers', its own stop), "
+                  f"{sum(r['collisions'] for r in own)} collisions" + (f"; other stops: {wrong}" if wrong else ""))
         ratios = []
         for m in sorted({k[0] for k in keys}):
             a = [r["path_m_95"] for r in runs.get((m, "pareto-mcts", n), []) if r.get("path_m_95") is not None]

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hilbert_explorer/explore/explorer.h"
+#include "hilbert_explorer/explore/frontiers.h"
 #include "hilbert_explorer/explore/map_view.h"
 #include "hilbert_explorer/mapping/realtime_hilbert_map.h"
 #include "hilbert_explorer/sim/ground_truth_grid.h"
@@ -62,6 +63,19 @@ struct ScannedRoom {
   std::shared_ptr<const GroundTruthGrid> world = paintWorld(9.0, 6.0, {{0.5, 1.0, 8.5, 5.0}});
   RealTimeHilbertMap map = scannedMap(*world, {{3.0, 3.0, 0.0}, {6.0, 3.0, 0.0}});
   MapView view{map.map(), nullptr, MapViewConfig()};
+};
+
+/// A corridor 20 m east-west, 1.6 m wide (x 0.5-21, y 1.2-2.8) in a 22 m x 4 m world, scanned
+/// into the explorer's map from its west end only (x 1.5 and 3, y 2): the east part is unknown.
+/// Its view and frontiers, an empty blacklist and default path settings: the scene of the
+/// frontier planners' unit tests.
+struct HalfSeenCorridorScene {
+  std::shared_ptr<const GroundTruthGrid> world = paintWorld(22.0, 4.0, {{0.5, 1.2, 21.0, 2.8}});
+  RealTimeHilbertMap map = scannedMap(*world, {{1.5, 2.0, 0.0}, {3.0, 2.0, 0.0}});
+  MapView view{map.map(), nullptr, MapViewConfig()};
+  FrontierSet frontiers = detectFrontiers(view);
+  GoalBlacklist blacklist;
+  PathSearchConfig paths;
 };
 
 }  // namespace hilbert_explorer::explore_test

@@ -209,14 +209,8 @@ TEST(ExploreLiteConfig, RejectsImpossibleValues) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
-// A corridor 20 m east-west, 1.6 m wide, scanned from its west end: one frontier to the east.
-struct HalfSeenCorridorLite : ::testing::Test {
-  std::shared_ptr<const he::GroundTruthGrid> world = paintWorld(22.0, 4.0, {{0.5, 1.2, 21.0, 2.8}});
-  he::RealTimeHilbertMap map = scannedMap(*world, {{1.5, 2.0, 0.0}, {3.0, 2.0, 0.0}});
-  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
-  he::FrontierSet frontiers = he::detectFrontiers(view);
-  he::GoalBlacklist blacklist;
-  he::PathSearchConfig paths;
+// The corridor scanned from its west end (explore_worlds.h).
+struct HalfSeenCorridorLite : ::testing::Test, he::explore_test::HalfSeenCorridorScene {
   he::ExploreLitePlanner::Config config;
 
   he::PlanOutcome plan(he::ExploreLitePlanner& p, const he::Pose2& robot, double t, const he::Plan* current,

@@ -19,14 +19,8 @@ namespace {
 
 constexpr double kReplanPeriodS = 3.0;
 
-struct HalfSeenCorridor : ::testing::Test {
-  // 20 m east-west, 1.6 m wide; scanned from its west end (8 m range): the east part is unknown.
-  std::shared_ptr<const he::GroundTruthGrid> world = paintWorld(22.0, 4.0, {{0.5, 1.2, 21.0, 2.8}});
-  he::RealTimeHilbertMap map = scannedMap(*world, {{1.5, 2.0, 0.0}, {3.0, 2.0, 0.0}});
-  he::MapView view{map.map(), nullptr, he::MapViewConfig()};
-  he::FrontierSet frontiers = he::detectFrontiers(view);
-  he::GoalBlacklist blacklist;
-  he::PathSearchConfig paths;
+// The corridor scanned from its west end (explore_worlds.h).
+struct HalfSeenCorridor : ::testing::Test, he::explore_test::HalfSeenCorridorScene {
 
   he::FrontierPlanner planner() const {
     he::FrontierPlanner::Config c;

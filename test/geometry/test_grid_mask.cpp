@@ -24,6 +24,15 @@ he::GridGeometry grid(int nx, int ny, double res) {
   return g;
 }
 
+// Cells solid with probability `p`, drawn from `seed`.
+std::vector<std::uint8_t> randomCells(const he::GridGeometry& g, double p, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution wall(p);
+  std::vector<std::uint8_t> solid(g.numCells(), 0);
+  for (auto& c : solid) c = wall(rng) ? 1 : 0;
+  return solid;
+}
+
 }  // namespace
 
 TEST(GridMask, FootprintOffsetsAgreeWithTheDiskTest) {
@@ -44,11 +53,8 @@ TEST(GridMask, FootprintOffsetsAgreeWithTheDiskTest) {
 }
 
 TEST(GridMask, FitMaskIsTheDiskTestAtEveryCell) {
-  std::mt19937 rng(7);
   const he::GridGeometry g = grid(37, 29, 0.1);
-  std::vector<std::uint8_t> solid(g.numCells(), 0);
-  std::bernoulli_distribution wall(0.06);
-  for (auto& c : solid) c = wall(rng) ? 1 : 0;
+  const std::vector<std::uint8_t> solid = randomCells(g, 0.06, 7);
   const he::GridMask mask{g, solid.data()};
   for (double r : {0.07, 0.18, 0.31}) {
     const cv::Mat fit = he::fitMask(mask, r);
@@ -62,11 +68,8 @@ TEST(GridMask, FitMaskIsTheDiskTestAtEveryCell) {
 }
 
 TEST(GridMask, CastRayMatchesFineSampling) {
-  std::mt19937 rng(11);
   const he::GridGeometry g = grid(50, 40, 0.1);
-  std::vector<std::uint8_t> solid(g.numCells(), 0);
-  std::bernoulli_distribution wall(0.04);
-  for (auto& c : solid) c = wall(rng) ? 1 : 0;
+  std::vector<std::uint8_t> solid = randomCells(g, 0.04, 11);
   solid[g.index(25, 20)] = 0;
   const he::GridMask mask{g, solid.data()};
   const he::Point2 origin = g.cellCentre(25, 20);
