@@ -10,11 +10,11 @@ run missed 95 % are left out and counted). Over maps: the median ratio and a per
 of it (10,000 resamples of the maps with replacement, fixed seed 1: the same input gives the same
 interval). "Better" means the upper end of the 95 % interval is below 1.
 """
-import collections
-import csv
 import random
 import statistics
 import sys
+
+from path_ratios import load_runs
 
 ABLATIONS = ("mcts-entropy", "mcts-weighted")
 RESAMPLES = 10_000
@@ -23,11 +23,7 @@ RESAMPLES = 10_000
 def main():
     if len(sys.argv) < 2:
         sys.exit("usage: ablation_bootstrap.py RESULTS.csv [RESULTS.csv ...]")
-    runs = collections.defaultdict(list)
-    for name in sys.argv[1:]:
-        with open(name, newline="") as f:
-            for r in csv.DictReader(f):
-                runs[(r["map"], r["planner"])].append(float(r["path_m_95"]) if r["path_m_95"] else None)
+    runs = load_runs(sys.argv[1:])
     maps = sorted({m for m, p in runs if p == "pareto-mcts"})
     print("| Pareto-MCTS over | maps | seeds per map (min) | median ratio | 95 % interval | better |")
     print("|---|---|---|---|---|---|")

@@ -20,14 +20,20 @@ import sys
 BASELINES = ("nearest-frontier", "explore-lite", "frontier-tour")
 
 
-def main():
-    if len(sys.argv) < 2:
-        sys.exit("usage: path_ratios.py RESULTS.csv [RESULTS.csv ...]")
+def load_runs(names):
+    """{(map, planner): [path to 95 % per run, None where the run missed 95 %]} of results.csv files."""
     runs = collections.defaultdict(list)
-    for name in sys.argv[1:]:
+    for name in names:
         with open(name, newline="") as f:
             for r in csv.DictReader(f):
                 runs[(r["map"], r["planner"])].append(float(r["path_m_95"]) if r["path_m_95"] else None)
+    return runs
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit("usage: path_ratios.py RESULTS.csv [RESULTS.csv ...]")
+    runs = load_runs(sys.argv[1:])
     maps = sorted({m for m, _ in runs})
     planners = sorted({p for _, p in runs} - {"pareto-mcts"})
 
