@@ -21,7 +21,7 @@ explore="$root/build/apps/hilbert-explore"
 shared="$root/../shared/data/maps"
 out="$root/out/bench_explore"
 mkdir -p "$out"
-planners=pareto-mcts,nearest-frontier,explore-lite,greedy-info,mcts-entropy,mcts-weighted
+planners=pareto-mcts,nearest-frontier,explore-lite,frontier-tour,greedy-info,mcts-entropy,mcts-weighted
 stages=("$@")
 [[ ${#stages[@]} -gt 0 ]] || stages=(dungeon noise ablation other real images)
 need_shared() { [[ -d $shared ]] || { echo "bench_explore.sh: $shared not found" >&2; exit 1; }; }
@@ -80,7 +80,7 @@ PY
       list="$root/data/benchmarks/realistic.yaml"
       seeds=${HE_REAL_SEEDS:-3}
       trees=pareto-mcts,mcts-entropy,mcts-weighted
-      frontier=nearest-frontier,explore-lite,greedy-info
+      frontier=nearest-frontier,explore-lite,frontier-tour,greedy-info
       "$bench" --map-list "$list" --planners "$trees" --seeds "$seeds" --config "$out/real.yaml" --max-time 3600 \
         --out "$out/real/trees" --title "realistic, noise-free, tree planners"
       "$bench" --map-list "$list" --planners "$frontier" --seeds 1 --config "$out/real.yaml" --max-time 3600 \
