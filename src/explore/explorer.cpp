@@ -125,12 +125,7 @@ Explorer::Config::Config() {
   map.training.max_range_m = 8.0;             // the project's default laser (LaserScanner::Config)
   map.training.free_sample_spacing_m = 0.5;   // 1 m leaves gaps of p ~ 0.45 between a beam's free points
   map.bhm.use_bias = false;                   // unseen space must read unknown (a bias makes it read free)
-  // The smoother kernel of the earlier mapping defaults: it smears out the dots people and clutter
-  // leave in free space (the sharper library default keeps some), and every exploration figure in
-  // docs/benchmarks.md was measured with it.
-  map.bhm.hinge_spacing_m = 0.25;
-  map.bhm.gamma = 27.0;
-  map.bhm.kernel_cutoff = 1e-3;
+  map.bhm.setKernel(kSmoothKernel);  // why not the library's kSharpKernel: sparse_bhm.h
 }
 
 void Explorer::Config::validate() const {

@@ -217,8 +217,8 @@ class Explorer {
     /// comment).
     bool no_return_stops_at_known_walls = true;
     /// The defaults above; the map: 8 m range, free points every 0.5 m (one 8 m scan then reads
-    /// free along every beam), no global bias, and the smoother kernel 0.25 m hinges / gamma 27 /
-    /// cut-off 1e-3 (not the library's sharper 0.2 m / 50 / 0.02: it smears out clutter's dots).
+    /// free along every beam), no global bias, and kSmoothKernel (not the library's kSharpKernel;
+    /// sparse_bhm.h says why).
     Config();
     /// Throws std::invalid_argument naming the bad field.
     void validate() const;

@@ -88,19 +88,34 @@ struct GridPrediction {
 /// Binary entropy in nats, H(p) = -p ln p - (1-p) ln(1-p); 0 at p in {0, 1}, ln 2 at p = 0.5.
 double binaryEntropy(double p);
 
+/// A kernel of the map: hinge lattice spacing (m), RBF precision gamma (1/m^2) and cut-off.
+struct BhmKernel {
+  double hinge_spacing_m;
+  double gamma;
+  double kernel_cutoff;
+};
+
+/// The project's two kernels, in one place.
+/// - kSharpKernel, the library's default (SparseBhm::Config, hilbert-map, the ROS mapping): chosen
+///   on the Intel log's random-point protocol (docs/benchmarks.md, "Mapping"), where against the
+///   smooth kernel it scores a higher held-out AUC on every split at less cost per scan (a point
+///   reaches fewer hinges). A kernel cut off at c leaves p a step of about c |w| where it ends:
+///   2 % keeps that small.
+/// - kSmoothKernel, the explorer's (Explorer::Config): it smears out the dots that people and
+///   clutter leave in free space, which the sharp kernel keeps and which cost the planners paths
+///   round specks; every exploration figure in docs/benchmarks.md is measured with it.
+inline constexpr BhmKernel kSharpKernel{0.2, 50.0, 0.02};
+inline constexpr BhmKernel kSmoothKernel{0.25, 27.0, 1e-3};
+
 class SparseBhm {
  public:
   struct Config {
-    // The kernel defaults were chosen on the Intel log's random-point protocol (docs/benchmarks.md,
-    // "Mapping"): against 0.25 m / 27 / 1e-3 they score a higher held-out AUC on every split at
-    // less cost per scan (a point reaches fewer hinges). A kernel cut off at c leaves p a step of
-    // about c * |w| where it ends: 2 % keeps that small. The explorer keeps the smoother 0.25 m
-    // kernel (Explorer::Config()).
-    double hinge_spacing_m = 0.2;     ///< lattice spacing of the hinge points
-    double gamma = 50.0;              ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma) = 0.1 m)
-    /// Kernel values below this are 0 (sparsity); in (0, 1). Kernel radius with the defaults
-    /// r_c = sqrt(ln 50 / 50) = 0.280 m.
-    double kernel_cutoff = 0.02;
+    // The kernel: kSharpKernel (above), the library's default.
+    double hinge_spacing_m = kSharpKernel.hinge_spacing_m;  ///< lattice spacing of the hinge points
+    double gamma = kSharpKernel.gamma;  ///< RBF precision, 1/m^2 (length-scale 1/sqrt(2 gamma): 0.1 m by default)
+    /// Kernel values below this are 0 (sparsity); in (0, 1). Kernel radius
+    /// r_c = sqrt(-ln(kernel_cutoff) / gamma): 0.280 m by default.
+    double kernel_cutoff = kSharpKernel.kernel_cutoff;
     double prior_variance = 10.0;     ///< initial variance of every weight (1e4 overfits, see notes),
                                       ///< in [kMinWeightVariance, kMaxWeightVariance]
     /// Add the constant feature 1 (its own weight). Off by default: see "Unseen space reads
@@ -116,6 +131,12 @@ class SparseBhm {
     void validate() const;
     /// Radius beyond which a kernel is truncated, sqrt(-ln(kernel_cutoff) / gamma), metres.
     double cutoffRadius() const;
+    /// Sets hinge_spacing_m, gamma and kernel_cutoff.
+    void setKernel(const BhmKernel& k) {
+      hinge_spacing_m = k.hinge_spacing_m;
+      gamma = k.gamma;
+      kernel_cutoff = k.kernel_cutoff;
+    }
   };
 
   /// What one update did.
