@@ -203,9 +203,9 @@ MissionResult Mission::run(const std::function<void(const Mission&)>& on_cycle) 
     const Plan* followed = explorer_.currentPlan();  // the plan this step's command came from
     t_sim = Clock::now();
     const Simulation::StepResult r = sim_.step(cmd);
+    result_.sim_ms_total += msSince(t_sim);
     (followed ? result_.path_m_by_mode[static_cast<std::size_t>(followed->mode)] : result_.path_m_without_plan) +=
         sim_.pathLengthM() - path_before_m;
-    result_.sim_ms_total += msSince(t_sim);
     if (sim_.collisionCount() > collisions_before) result_.collision_events.push_back({sim_.timeS(), sim_.pose()});
     if (r.scan) deliver(std::move(*r.scan));
     result_.min_clearance_m =
